@@ -16,28 +16,36 @@ from pathlib import Path
 import numpy as np
 
 from rotor_exudyn.airloads import load_flight_case
+from rotor_exudyn.flight import FlightSettings, damper_force, flight_airloads, solve_flight
 from rotor_exudyn.inputs import load_case
 from rotor_exudyn.models import uh60a_multibody
-from rotor_exudyn.multibody.flight import blade_inputs
+from rotor_exudyn.multibody.formulation import MultibodyFormulation
 from rotor_exudyn.multibody.loads import BladeInputs, PitchLinkControl
-from rotor_exudyn.multibody.march import MarchSettings, march_to_periodic
-from rotor_exudyn.multibody.rotor import build_rotor
+from rotor_exudyn.multibody.rotor import MultibodyOptions, build_rotor
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "uh60a"
 REVOLUTIONS = 6
 REPEATS = 3   # wall time on this VM varies by +-20 % run to run: report the fastest of a few
 
 
-def fixed_march(inputs_fn, label: str) -> float:
+def blade_inputs(flight) -> BladeInputs:
+    return BladeInputs(PitchLinkControl(), damper_force(flight), flight_airloads(flight))
+
+
+def options(flight) -> MultibodyOptions:
+    return MultibodyOptions(damping=flight.spec.damping)
+
+
+def fixed_march(inputs_fn, flight, label: str) -> float:
     """Fastest of REPEATS marches of exactly REVOLUTIONS revolutions: (wall, CPU) s/rev."""
     case = load_case(DATA / "blade.toml")
     # A march that cannot converge (tolerance 0) runs exactly REVOLUTIONS revolutions.
-    settings = MarchSettings(max_revolutions=REVOLUTIONS, periodic_tolerance=0.0, settling_revolutions=0, progress=False)
+    settings = FlightSettings(max_revolutions=REVOLUTIONS, periodic_tolerance=0.0, settling_revolutions=0, progress=False)
     walls, cpus = [], []
     for _ in range(REPEATS):
-        model = build_rotor(case, uh60a_multibody.uh60a_options("c8534"), blades=1)
+        model = build_rotor(case, options(flight), blades=1)
         start, start_cpu = time.perf_counter(), time.process_time()
-        solution = march_to_periodic(model, inputs_fn(), settings)
+        solution = solve_flight(MultibodyFormulation(model, inputs_fn(), settings), None, settings)
         walls.append((time.perf_counter() - start) / REVOLUTIONS)
         cpus.append((time.process_time() - start_cpu) / REVOLUTIONS)
     print(f"{label:34s} {min(walls):6.3f} s/rev wall, {min(cpus):6.3f} s/rev CPU  "
@@ -50,7 +58,7 @@ def pre_step_cost(flight) -> None:
     from rotor_exudyn.multibody.loads import make_pre_step, nodal_load_map
 
     case = load_case(DATA / "blade.toml")
-    model = build_rotor(case, uh60a_multibody.uh60a_options("c8534"), blades=1)
+    model = build_rotor(case, options(flight), blades=1)
     maps = [nodal_load_map(b.beam.geometry, case.blade.sections) for b in model.blades]
     pre_step = make_pre_step(model, blade_inputs(flight), maps)
     calls = 3000
@@ -64,15 +72,15 @@ def pre_step_cost(flight) -> None:
 def main() -> None:
     flight = load_flight_case(DATA / "c8534" / "case.toml")
     pre_step_cost(flight)
-    unloaded = fixed_march(lambda: BladeInputs(PitchLinkControl()), "no inputs")
-    loaded = fixed_march(lambda: blade_inputs(flight), "8534 airloads + damper force")
+    unloaded = fixed_march(lambda: BladeInputs(PitchLinkControl()), flight, "no inputs")
+    loaded = fixed_march(lambda: blade_inputs(flight), flight, "8534 airloads + damper force")
     print(f"airload overhead (CPU time): {100 * (loaded / unloaded - 1):.1f} %")
     start = time.perf_counter()
-    result = uh60a_multibody.run(DATA / "c8534" / "case.toml", settings=MarchSettings(max_revolutions=100, progress=False))
-    solution = result.run.solution
+    solution = uh60a_multibody.run("c8534", FlightSettings(max_revolutions=100, progress=False)).solution
     print(
         f"counter 8534 to periodicity: {solution.revolutions} revolutions, converged {solution.converged}, change "
-        f"{solution.periodic_change:.2e}, trim error {np.degrees(np.abs(solution.trim_error_rad)).max():.3f} deg, "
+        f"{solution.last_change:.2e} (estimated remaining {solution.estimated_error:.2e}), "
+        f"trim error {np.degrees(solution.trim.trimmed_within_rad):.3f} deg, "
         f"{time.perf_counter() - start:.1f} s ({solution.wall_s / solution.revolutions:.3f} s/rev)"
     )
 

@@ -12,15 +12,22 @@ import exudyn as exu
 from rotor_exudyn.analysis.harmonics import harmonics
 from rotor_exudyn.inputs import load_case
 from rotor_exudyn.multibody.blade import rotation_about_z
-from rotor_exudyn.multibody.loads import BladeInputs, ConstantAirloads, PitchLinkControl
-from rotor_exudyn.multibody.march import MarchSettings, MultibodySolutionError, TrimTarget, march_to_periodic
+from rotor_exudyn.flight import ConstantAirloads, FlightSettings, FlightSolutionError, TrimTarget, solve_flight
+from rotor_exudyn.inputs.damping import DampingSpec
+from rotor_exudyn.multibody.formulation import MultibodyFormulation, MultibodySolverSettings
+from rotor_exudyn.multibody.loads import BladeInputs, PitchLinkControl
 from rotor_exudyn.multibody.rotor import MultibodyOptions, build_rotor
 
 CASE = load_case(Path(__file__).parent / "data" / "articulated_blade.toml")
 # The paper's 4 % flap damping and 1 % structural damping keep the prescribed-airload problem
 # (no aerodynamic damping) from ringing; they do not enter any steady equilibrium checked here.
-OPTIONS = MultibodyOptions(flap_damping_ratio=0.04, structural_damping_ratio=0.01)
+OPTIONS = MultibodyOptions(damping=DampingSpec(flap_ratio=0.04, structural_ratio=0.01))
 NORMAL_LOAD_N_PER_M = 500.0
+
+
+def march(model, inputs, settings, trim=None, solver=MultibodySolverSettings()):
+    """The flight pipeline on the multibody formulation."""
+    return solve_flight(MultibodyFormulation(model, inputs, settings, solver), trim, settings)
 
 
 UNIFORM_NORMAL_LOAD = ConstantAirloads(normal_force_N_per_m=NORMAL_LOAD_N_PER_M)
@@ -29,7 +36,7 @@ UNIFORM_NORMAL_LOAD = ConstantAirloads(normal_force_N_per_m=NORMAL_LOAD_N_PER_M)
 @pytest.fixture(scope="module")
 def unloaded():
     model = build_rotor(CASE, OPTIONS)
-    solution = march_to_periodic(model, BladeInputs(PitchLinkControl()), MarchSettings(max_revolutions=10, progress=False))
+    solution = march(model, BladeInputs(PitchLinkControl()), FlightSettings(max_revolutions=10, progress=False))
     return model, solution
 
 
@@ -38,13 +45,13 @@ def collective():
     model = build_rotor(CASE, OPTIONS)
     target = TrimTarget(np.radians(8.0), 0.0, 0.0)
     inputs = BladeInputs(PitchLinkControl(), airloads=UNIFORM_NORMAL_LOAD)
-    solution = march_to_periodic(model, inputs, MarchSettings(max_revolutions=50, progress=False), trim=target)
+    solution = march(model, inputs, FlightSettings(max_revolutions=50, progress=False), trim=target)
     return model, solution
 
 
 def test_unloaded_blade_settles_to_the_centrifugal_state(unloaded):
     model, solution = unloaded
-    out = solution.outputs[0]
+    out = solution.loads[0]
     # No load, no control: no flap, lag or pitch beyond numerical noise, and no oscillation.
     for angle in (out.root_flap_rad, out.root_lag_rad, out.root_pitch_rad):
         assert np.abs(angle).max() < np.radians(0.005)
@@ -89,12 +96,12 @@ def test_steady_loads_balance_about_the_flap_hinge(collective):
     # Midpoint quadrature of the element loads: O(h^2) ~ 1e-3 of either moment.
     assert abs(moment_aero + moment_centrifugal) < 2e-3 * abs(moment_aero)
     # The coning this implies is a few degrees, as the flap angle says.
-    assert np.degrees(solution.outputs[0].root_flap_rad.mean()) == pytest.approx(np.degrees(np.arctan2(positions[-1, 2] - positions[0, 2], positions[-1, 0] - positions[0, 0])), abs=0.3)
+    assert np.degrees(solution.loads[0].root_flap_rad.mean()) == pytest.approx(np.degrees(np.arctan2(positions[-1, 2] - positions[0, 2], positions[-1, 0] - positions[0, 0])), abs=0.3)
 
 
 def test_steady_pitch_link_load_times_horn_arm_is_the_root_torsion(collective):
     model, solution = collective
-    out = solution.outputs[0]
+    out = solution.loads[0]
     blade = model.blades[0]
     data = [model.mbs.GetSensorStoredData(s)[-1, 1] for s in blade.element_moment_sensors[:2]]
     # Element resultants are mid-element values; extrapolate linearly to the root (s = 0).
@@ -108,7 +115,7 @@ def test_steady_pitch_link_load_times_horn_arm_is_the_root_torsion(collective):
 
 def test_collective_trim_meets_target(collective):
     _, solution = collective
-    assert np.degrees(np.abs(solution.trim_error_rad)).max() < 0.05
+    assert np.degrees(np.abs(solution.trim.error_rad)).max() < 0.05
 
 
 @pytest.fixture(scope="module")
@@ -116,12 +123,12 @@ def cyclic():
     model = build_rotor(CASE, OPTIONS)
     target = TrimTarget(*np.radians([10.0, 2.0, -5.0]))
     inputs = BladeInputs(PitchLinkControl(), airloads=UNIFORM_NORMAL_LOAD)
-    return march_to_periodic(model, inputs, MarchSettings(max_revolutions=50, progress=False), trim=target)
+    return march(model, inputs, FlightSettings(max_revolutions=50, progress=False), trim=target)
 
 
 def test_cyclic_trim_meets_target_within_0_05_deg(cyclic):
-    assert np.degrees(np.abs(cyclic.trim_error_rad)).max() < 0.05
-    theta = harmonics(cyclic.outputs[0].root_pitch_rad, 1)
+    assert np.degrees(np.abs(cyclic.trim.error_rad)).max() < 0.05
+    theta = harmonics(cyclic.loads[0].root_pitch_rad, 1)
     assert np.degrees(theta.steady) == pytest.approx(10.0, abs=0.05)
     assert np.degrees(theta.amplitude[1]) == pytest.approx(np.hypot(2.0, 5.0), abs=0.05)
 
@@ -132,7 +139,7 @@ def test_lag_damper_force_follows_the_deformed_damper_line():
     model = build_rotor(CASE, OPTIONS)
     force = 3000.0
     inputs = BladeInputs(PitchLinkControl(), damper_force_N=lambda psi: force, airloads=UNIFORM_NORMAL_LOAD)
-    march_to_periodic(model, inputs, MarchSettings(max_revolutions=4, progress=False, settling_revolutions=1))
+    march(model, inputs, FlightSettings(max_revolutions=4, progress=False, settling_revolutions=1))
     mbs, damper = model.mbs, model.blades[0].lag_damper
     vector = np.asarray(mbs.GetObjectOutput(damper, exu.OutputVariableType.Force))
     markers = mbs.GetObjectParameter(damper, "markerNumbers")
@@ -159,8 +166,8 @@ def test_blades_of_a_rotor_see_identical_histories_under_axisymmetric_loads():
     model = build_rotor(CASE, OPTIONS, blades=2)
     inputs = BladeInputs(PitchLinkControl(), airloads=UNIFORM_NORMAL_LOAD)
     # A tight Newton tolerance, so that the comparison measures the builder, not the solver's stop.
-    settings = MarchSettings(max_revolutions=3, progress=False, periodic_tolerance=0.0, newton_relative_tolerance=1e-10)
-    march_to_periodic(model, inputs, settings)
+    settings = FlightSettings(max_revolutions=3, progress=False, periodic_tolerance=0.0)
+    march(model, inputs, settings, solver=MultibodySolverSettings(newton_relative_tolerance=1e-10))
     first, second = (model.mbs.GetSensorStoredData(b.element_moment_sensors[3]) for b in model.blades)
     assert np.abs(first[:, 1:] - second[:, 1:]).max() < 1e-6 * np.abs(first[:, 1:]).max()
     assert model.blades[1].azimuth_offset_rad == pytest.approx(np.pi)
@@ -176,7 +183,7 @@ class _SuddenOverload:
 def test_newton_failure_names_time_azimuth_and_keeps_partial_results():
     model = build_rotor(CASE, OPTIONS)
     inputs = BladeInputs(PitchLinkControl(), airloads=_SuddenOverload())
-    settings = MarchSettings(max_revolutions=4, progress=False, newton_max_iterations=3)
-    with pytest.raises(MultibodySolutionError, match=r"Newton failed at t = .* s, azimuth .* deg .*last good revolution 2") as error:
-        march_to_periodic(model, inputs, settings)
+    settings = FlightSettings(max_revolutions=4, progress=False)
+    with pytest.raises(FlightSolutionError, match=r"Newton failed at t = .* s, azimuth .* deg .*last good revolution 2") as error:
+        march(model, inputs, settings, solver=MultibodySolverSettings(newton_max_iterations=3))
     assert error.value.partial is not None and error.value.partial.revolutions == 2

@@ -29,7 +29,7 @@ def test_run_writes_summary_tables_and_plots(tmp_path, capsys):
 def test_run_writes_partial_results_when_newton_fails(tmp_path, monkeypatch, capsys):
     import numpy as np
 
-    from rotor_exudyn.multibody import flight as flight_module
+    from rotor_exudyn import run as run_module
 
     class SuddenOverload:
         """5 MN/m switched on 1 rad into the third revolution: no Newton iteration can follow."""
@@ -37,9 +37,7 @@ def test_run_writes_partial_results_when_newton_fails(tmp_path, monkeypatch, cap
         def at_points(self, r_m, qc_offset_m):
             return lambda psi: np.outer([0.0, 5e6 if psi > 4.0 * np.pi + 1.0 else 0.0, 0.0], np.ones(len(r_m)))
 
-    real_inputs = flight_module.blade_inputs
-    monkeypatch.setattr(flight_module, "blade_inputs", lambda flight: type(real_inputs(flight))(
-        control=real_inputs(flight).control, damper_force_N=real_inputs(flight).damper_force_N, airloads=SuddenOverload()))
+    monkeypatch.setattr(run_module, "flight_airloads", lambda flight: SuddenOverload())
     out = tmp_path / "failed"
     assert main(["run", "--out", str(out), "--max-revolutions", "5"]) == 3
     summary = json.loads((out / "summary.json").read_text())

@@ -1,4 +1,4 @@
-"""Tests of the synthetic flight-case generator (rotor_exudyn.synthetic, rotor-exudyn synth-airloads).
+"""Tests of the synthetic flight-case generator (rotor_exudyn.airloads.synthetic, rotor-exudyn synth-airloads).
 
 The shipped files must be reproduced bit for bit; the thrust of each synthetic dataset must meet
 the flight's C_W/sigma within 5 % (checked with a trapezoid rule written here, independent of the
@@ -21,7 +21,7 @@ from rotor_exudyn.airloads import (
 )
 from rotor_exudyn.cli import main
 from rotor_exudyn.inputs import CaseError
-from rotor_exudyn.synthetic import (
+from rotor_exudyn.airloads.synthetic import (
     AirfoilModel,
     DamperModel,
     drees_coefficients,

@@ -17,6 +17,7 @@ import numpy as np
 
 from rotor_exudyn.conventions import DEG
 from rotor_exudyn.inputs.arrays import read_only_array
+from rotor_exudyn.inputs.damping import DampingSpec, parse_damping
 from rotor_exudyn.inputs.errors import CaseError, unknown_name_problem
 from rotor_exudyn.inputs.toml_table import TomlTable, read_toml
 
@@ -35,7 +36,9 @@ CONTROL_LIMIT_DEG = 90.0
 # --- flight-case TOML --------------------------------------------------------------------------
 CASE_TOP_KEYS = ("name", "provenance")
 CASE_TABLES = ("rotor", "flight", "controls", "airloads", "damper")
-# Parameters of the synthetic generator, read by rotor_exudyn.synthetic only.
+# Optional tables (defaults documented in their readers).
+OPTIONAL_TABLES = ("damping",)
+# Parameters of the synthetic generator, read by rotor_exudyn.airloads.synthetic only.
 GENERATOR_TABLE = "synthetic"
 ROTOR_KEYS = ("blades", "radius_m", "chord_m", "root_cutout_m", "twist_radius_m", "twist_deg")
 FLIGHT_KEYS = ("speed_kt", "advance_ratio", "CW_sigma", "density_kg_m3", "temperature_K",
@@ -180,6 +183,8 @@ class FlightCaseSpec:
         Resolved paths of the airload and damper CSV files (they need not exist yet).
     moment_axis : str
         ``"quarter_chord"`` or ``"elastic_axis"``: the axis of the pitching moments.
+    damping : DampingSpec
+        Damping the structural model adds (``[damping]``, :mod:`rotor_exudyn.inputs.damping`).
     """
 
     source: Path
@@ -191,6 +196,7 @@ class FlightCaseSpec:
     airloads_path: Path
     damper_path: Path
     moment_axis: str
+    damping: DampingSpec = DampingSpec()
 
     @property
     def tip_speed_m_s(self) -> float:
@@ -225,7 +231,7 @@ class FlightCaseSpec:
 def load_flight_case_spec(path: str | Path) -> FlightCaseSpec:
     """Read and validate the flight-case TOML file only (the data files are not opened).
 
-    The ``[synthetic]`` table, if present, belongs to :mod:`rotor_exudyn.synthetic` and is not
+    The ``[synthetic]`` table, if present, belongs to :mod:`rotor_exudyn.airloads.synthetic` and is not
     read here.
     """
     source = Path(path).resolve()
@@ -238,17 +244,18 @@ def load_flight_case_spec(path: str | Path) -> FlightCaseSpec:
     airloads.reject_unknown_keys(AIRLOAD_KEYS)
     damper = TomlTable.from_document(source, document, "damper")
     damper.reject_unknown_keys(DAMPER_KEYS)
+    damping = parse_damping(TomlTable.from_document(source, document, "damping") if "damping" in document else None)
     return FlightCaseSpec(
         source=source, name=_top_string(source, document, "name", source.parent.name),
         provenance=parse_provenance(_top_string(source, document, "provenance", None),
                                     source, "provenance"),
         rotor=rotor, flight=flight, controls=controls,
         airloads_path=_data_path(airloads), damper_path=_data_path(damper),
-        moment_axis=_moment_axis(airloads))
+        moment_axis=_moment_axis(airloads), damping=damping)
 
 
 def _check_top_level(source: Path, document: dict) -> None:
-    allowed = CASE_TOP_KEYS + CASE_TABLES + (GENERATOR_TABLE,)
+    allowed = CASE_TOP_KEYS + CASE_TABLES + OPTIONAL_TABLES + (GENERATOR_TABLE,)
     for name in document:
         if name not in allowed:
             raise CaseError(source, name, unknown_name_problem("top-level key or table", name,

@@ -68,7 +68,7 @@ from rotor_exudyn.conventions import rotation_about_x
 from rotor_exudyn.inputs import RotorCase
 from rotor_exudyn.multibody.beam import SectionalLoads, lumped_section_masses, read_sectional_loads
 from rotor_exudyn.multibody.blade import rotation_about_z
-from rotor_exudyn.multibody.march import pitch_link_tension
+from rotor_exudyn.multibody.formulation import pitch_link_tension
 from rotor_exudyn.multibody.outputs import root_angles
 from rotor_exudyn.multibody.rotor import MultibodyOptions, RotorModel, build_rotor
 

@@ -8,75 +8,24 @@ enforces equilibrium; every tabulated input is set to its value there:
   offset of a coordinate constraint);
 * the lag-damper force magnitude F(psi) (the ``force`` of a zero-stiffness spring-damper, so its
   direction follows the deforming geometry exactly and implicitly);
-* the airloads: normal force, chord force and pitching moment per unit span, evaluated at the
-  elements' Gauss points and turned into consistent nodal forces and moments (linear shape
+* the airloads: section loads per unit span about the elastic axis
+  (``rotor_exudyn.flight.section_loads``, the conversion every formulation shares), evaluated at
+  the elements' Gauss points and turned into consistent nodal forces and moments (linear shape
   functions of the 2-node element), applied as body-fixed (follower) loads in the deformed
-  section frames. The airload source moves the pitching moment to the elastic axis with the
-  table's ``qc_offset_m`` (m_EA = m_qc + d f_z).
+  section frames.
 
 Setting a load vector costs one Python call per node and step, never one per Newton iteration.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable, Protocol
+from typing import Callable
 
 import numpy as np
 
+from rotor_exudyn.flight.section_loads import SectionAirloads
+
 GAUSS_POINTS = 3
-
-
-class SectionAirloads(Protocol):
-    """A source of airloads per unit span in the section frame.
-
-    ``at_points(r_m, qc_offset_m)`` prepares an evaluator for fixed radii (the Gauss points, whose
-    quarter chord lies ``qc_offset_m`` ahead of the elastic axis); the evaluator maps the blade
-    azimuth psi [rad] to an array (3, n): force along the section's +y (towards the leading edge)
-    [N/m], force along its +z (normal, up) [N/m], moment about +x (nose up) about the elastic axis
-    [N m/m]. Preparing once keeps the per-step cost to a couple of matrix-vector products.
-    """
-
-    def at_points(self, r_m: np.ndarray, qc_offset_m: np.ndarray) -> Callable[[float], np.ndarray]: ...
-
-
-@dataclass(frozen=True)
-class ConstantAirloads:
-    """Uniform, steady airloads (section frame, moment about the elastic axis); for checks."""
-
-    chord_force_le_N_per_m: float = 0.0
-    normal_force_N_per_m: float = 0.0
-    moment_Nm_per_m: float = 0.0
-
-    def at_points(self, r_m, qc_offset_m):
-        values = np.outer([self.chord_force_le_N_per_m, self.normal_force_N_per_m, self.moment_Nm_per_m], np.ones(len(r_m)))
-        return lambda psi: values
-
-
-@dataclass(frozen=True)
-class FlightAirloads:
-    """Airloads of a flight case (``rotor_exudyn.airloads.AirloadField``) for the multibody model.
-
-    The flight-case chord force is + towards the trailing edge, so the section's +y force is its
-    negative; a quarter-chord moment moves to the elastic axis as m_EA = m_qc + d f_z, d the
-    quarter chord's distance ahead of the elastic axis. ``scale`` multiplies every component.
-    """
-
-    field: object
-    scale: float = 1.0
-
-    def at_points(self, r_m, qc_offset_m):
-        from rotor_exudyn.airloads import CHORD, MOMENT, NORMAL
-
-        evaluator = self.field.at_points(r_m)
-        offset = np.asarray(qc_offset_m) if self.field.moment_axis == "quarter_chord" else np.zeros(len(r_m))
-        scale = self.scale
-
-        def section_loads(psi):
-            values = evaluator(psi)
-            normal = values[NORMAL]
-            return scale * np.vstack([-values[CHORD], normal, values[MOMENT] + offset * normal])
-
-        return section_loads
 
 
 @dataclass

@@ -36,6 +36,7 @@ import exudyn.itemInterface as eii
 from exudyn.rigidBodyUtilities import RotationMatrix2EulerParameters
 
 from rotor_exudyn.inputs import RotorCase
+from rotor_exudyn.inputs.damping import DampingSpec
 from rotor_exudyn.multibody.beam import BeamHandles, add_beam, rigid_rotation_velocities
 from rotor_exudyn.multibody.blade import DEFAULT_SWEPT_ELEMENTS, blade_geometry, rotation_about_z
 
@@ -53,23 +54,17 @@ class MultibodyOptions:
     ------
     swept_elements : elements along the swept tip (of the case's total)
     pitch_link_length_m : undeformed pitch-link length; the link is vertical, base below the horn
-    flap_damping_ratio : extra viscous damping at the flap hinge as a fraction of the critical
-        damping of the rigid flap mode (the paper needs 4-5 % for the 1/rev flap response);
-        c = 2 zeta nu_beta Omega I_beta with I_beta about the hinge
-    lag_damping_ratio : the same at the lag hinge (rigid lag mode)
-    structural_damping_ratio : stiffness-proportional structural damping of the beam, as the
-        damping ratio it gives at ``structural_damping_frequency_per_rev`` (zeta = beta omega / 2).
-        Exudyn's geometrically exact beam ignores its section damping matrix, so this damping is
-        provided by rotational dampers between consecutive nodes (bending and torsion),
-        c = beta EI / L and beta GJ / L, acting on the relative angular velocity.
+    damping : the damping the model adds (``inputs.damping.DampingSpec``, from the flight case):
+        flap and lag ratios of the rigid hinge modes; stiffness-proportional structural damping
+        of the beam, as the ratio it gives at ``structural_frequency_per_rev`` (zeta = beta omega
+        / 2). Exudyn's geometrically exact beam ignores its section damping matrix, so the
+        structural damping is provided by rotational dampers between consecutive nodes (bending
+        and torsion), c = beta EI / L and beta GJ / L, acting on the relative angular velocity.
     """
 
     swept_elements: int = DEFAULT_SWEPT_ELEMENTS
     pitch_link_length_m: float = DEFAULT_PITCH_LINK_LENGTH_M
-    flap_damping_ratio: float = 0.0
-    lag_damping_ratio: float = 0.0
-    structural_damping_ratio: float = 0.0
-    structural_damping_frequency_per_rev: float = 5.0
+    damping: DampingSpec = DampingSpec()
 
 
 @dataclass(frozen=True)
@@ -181,8 +176,8 @@ def _add_blade(mbs, case, options, hub_body, geometry_B, psi_k, i_flap, i_lag) -
 
 def stiffness_damping_factor(case, options) -> float:
     """beta [s] of stiffness-proportional damping: zeta = beta omega / 2 at the reference frequency."""
-    omega_ref = options.structural_damping_frequency_per_rev * case.rotor.omega_rad_s
-    return 2.0 * options.structural_damping_ratio / omega_ref if omega_ref > 0.0 else 0.0
+    omega_ref = options.damping.structural_frequency_per_rev * case.rotor.omega_rad_s
+    return 2.0 * options.damping.structural_ratio / omega_ref if omega_ref > 0.0 else 0.0
 
 
 def _add_element_dampers(mbs, beam: BeamHandles, beta: float):
@@ -257,8 +252,8 @@ def _add_root(mbs, case, options, hub_body, beam, root_frame, i_flap, i_lag):
         eii.ObjectJointGeneric(markerNumbers=[hub_marker, root_marker], constrainedAxes=[1, 1, 1, int(lock_pitch), 0, 0])
     )
     omega = case.rotor.omega_rad_s
-    flap_damper = root.flap_damper_Nms_per_rad + 2.0 * options.flap_damping_ratio * _rigid_flap_frequency(case) * omega * i_flap
-    lag_damper = root.lag_damper_Nms_per_rad + 2.0 * options.lag_damping_ratio * max(_rigid_lag_frequency(case), 0.1) * omega * i_lag
+    flap_damper = root.flap_damper_Nms_per_rad + 2.0 * options.damping.flap_ratio * _rigid_flap_frequency(case) * omega * i_flap
+    lag_damper = root.lag_damper_Nms_per_rad + 2.0 * options.damping.lag_ratio * max(_rigid_lag_frequency(case), 0.1) * omega * i_lag
     stiffness = np.diag([0.0, 0.0, 0.0, pitch_spring, root.flap_spring_Nm_per_rad, root.lag_spring_Nm_per_rad])
     damping = np.diag([0.0, 0.0, 0.0, root.pitch_bearing_damper_Nms_per_rad, flap_damper, lag_damper])
     bearing = mbs.AddObject(

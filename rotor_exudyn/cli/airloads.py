@@ -8,7 +8,7 @@
 
 Input errors propagate as :class:`CaseError`; ``rotor_exudyn.cli.main`` turns them into a
 message and exit status 2. The physics lives in :mod:`rotor_exudyn.airloads` and
-:mod:`rotor_exudyn.synthetic`.
+:mod:`rotor_exudyn.airloads.synthetic`.
 """
 from __future__ import annotations
 
@@ -27,10 +27,10 @@ from rotor_exudyn.airloads import (
     load_flight_case_spec,
 )
 from rotor_exudyn.conventions import DEG
-from rotor_exudyn.synthetic import generate, load_synthetic_spec, write_synthetic
+from rotor_exudyn.airloads.synthetic import generate, load_synthetic_spec, write_synthetic
 
 
-def add_commands(commands) -> None:
+def add_cli(commands) -> None:
     """Register the two sub-commands on an ``argparse`` sub-parser collection."""
     check = commands.add_parser("airloads", help="check a flight case's airload and damper files "
                                 "and print their integrated rotor quantities")

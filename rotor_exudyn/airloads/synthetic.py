@@ -625,7 +625,7 @@ def _airload_comments(result: SyntheticResult) -> tuple[str, ...]:
         f"Lock number {trim.lock_number:.3f})",
         f"C_T/sigma of this dataset = {trim.CT_sigma:.6f} (target C_W/sigma = "
         f"{spec.flight.CW_sigma:g})",
-        "parameters: [synthetic] table of case.toml; model: rotor_exudyn/synthetic.py, "
+        "parameters: [synthetic] table of case.toml; model: rotor_exudyn/airloads/synthetic.py, "
         "docs/flight_case_format.md",
     )
 

@@ -1,0 +1,36 @@
+"""Command-line interface: ``rotor-exudyn <command> ...``.
+
+One module per command group; each registers its parsers with ``add_cli(commands)`` and holds its
+handlers. The CLI parses, loads, runs and writes; the physics lives in the package and in the
+literate scripts of ``validation/`` (installed as ``rotor_exudyn.validation``).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from rotor_exudyn.cli import airloads, fem, run, swashplate, validate
+from rotor_exudyn.inputs import CaseError
+
+COMMAND_GROUPS = (validate, run, swashplate, airloads, fem)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="rotor-exudyn", description="Rotor structural loads from measured airloads (Exudyn multibody).")
+    commands = parser.add_subparsers(dest="command", required=True)
+    for group in COMMAND_GROUPS:
+        group.add_cli(commands)
+    return parser
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.handler(args)
+    except CaseError as error:
+        print(f"rotor-exudyn: input error: {error}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

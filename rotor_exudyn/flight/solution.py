@@ -1,0 +1,114 @@
+"""Settings and results of a flight solution, the same for every structural formulation."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from rotor_exudyn.analysis.blade_loads import BladeLoads
+from rotor_exudyn.flight.stations import DEFAULT_STATIONS_R_OVER_R
+from rotor_exudyn.flight.trim import TrimTarget
+
+
+@dataclass(frozen=True)
+class FlightSettings:
+    """How a flight is marched to its periodic, trimmed state (SI; angles in rad).
+
+    Fields
+    ------
+    steps_per_rev : time steps per revolution
+    max_revolutions : revolution cap; a march that reaches it is not converged
+    min_revolutions : never converged before this many revolutions
+    periodic_tolerance : largest group-scaled change of harmonics 0..``harmonics`` between two
+        revolutions (``flight.periodicity``)
+    harmonics : harmonics compared by the periodicity test
+    trim_tolerance_rad : largest root-pitch harmonic error of a trimmed solution
+    ramp_revolutions : inputs ramp in smoothly over this many revolutions (no trim meanwhile)
+    settling_revolutions : revolutions of extra settling damping before it is ramped out
+    settling_damping_ratio : the extra damping while settling (fraction of critical)
+    stations_r_over_R : output stations
+    progress : print progress to stderr
+    """
+
+    steps_per_rev: int = 360
+    max_revolutions: int = 40
+    min_revolutions: int = 3
+    periodic_tolerance: float = 2e-3
+    harmonics: int = 10
+    trim_tolerance_rad: float = 0.05 * np.pi / 180.0
+    ramp_revolutions: float = 1.0
+    settling_revolutions: int = 4
+    settling_damping_ratio: float = 0.9
+    stations_r_over_R: tuple[float, ...] = DEFAULT_STATIONS_R_OVER_R
+    progress: bool = True
+
+
+@dataclass(frozen=True)
+class TrimResult:
+    """Where the trim ended.
+
+    Fields
+    ------
+    target : the root pitch to reach
+    achieved_rad : (3,) theta_0, theta_1c, theta_1s of blade 1 in the last revolution [rad]
+    error_rad : (3,) target - achieved [rad]
+    controls : (3,) the formulation's control harmonics (pitch-link base heights [m] for the
+        multibody model, control angles [rad] for the FEM)
+    control_unit : unit of ``controls``
+    """
+
+    target: TrimTarget
+    achieved_rad: np.ndarray
+    error_rad: np.ndarray
+    controls: np.ndarray
+    control_unit: str
+
+    @property
+    def trimmed_within_rad(self) -> float:
+        return float(np.abs(self.error_rad).max())
+
+
+@dataclass(frozen=True)
+class FlightSolution:
+    """The last revolution of a flight march and how the march went.
+
+    Fields
+    ------
+    formulation : name of the structural formulation ("multibody", ...)
+    loads : one ``BladeLoads`` per blade, last revolution
+    converged : periodic within tolerance and trimmed
+    revolutions : revolutions marched
+    last_change : the last revolution-to-revolution change (``flight.periodicity``)
+    estimated_error : estimated distance from the periodic answer (same measure)
+    history : change after each revolution
+    trim : where the trim ended (None for a march without trim)
+    wall_s : wall time of the march [s]
+    newton_iterations_per_step : mean Newton iterations per time step (nan if not iterative)
+    provenance : provenance of the inputs (airloads, damper force)
+    synthetic_inputs : True when any input is a synthetic stand-in
+    """
+
+    formulation: str
+    loads: tuple[BladeLoads, ...]
+    converged: bool
+    revolutions: int
+    last_change: float
+    estimated_error: float
+    history: tuple[float, ...]
+    trim: TrimResult | None
+    wall_s: float
+    newton_iterations_per_step: float
+    provenance: str
+    synthetic_inputs: bool
+
+
+class FormulationFailure(RuntimeError):
+    """Raised by a formulation whose solver failed inside a revolution (e.g. Newton)."""
+
+
+class FlightSolutionError(RuntimeError):
+    """A flight march failed; ``partial`` holds the revolutions completed before it (or None)."""
+
+    def __init__(self, message: str, partial: FlightSolution | None):
+        super().__init__(message)
+        self.partial = partial

@@ -1,0 +1,228 @@
+"""The multibody rotor as a formulation of the flight pipeline (``rotor_exudyn.flight.pipeline``).
+
+``MultibodyFormulation.advance_revolution`` integrates one revolution with Exudyn's implicit
+generalized-alpha solver. The solver is initialised once and stepped revolution by revolution
+(``MainSolverImplicitSecondOrder.SolveSteps`` between moving start and end times), so the
+integration is exactly one continuous march: the algorithmic accelerations and the Jacobian carry
+over from one revolution to the next (measured: the same loads to 2e-12 relative as a single
+``SolveDynamic`` call, at the same cost). Between revolutions the pipeline may change the controls
+and the settling damping.
+
+Generalized-alpha with spectral radius 0.8 by default: without numerical dissipation the Newton
+iterations diverge after a few revolutions.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import exudyn as exu
+
+from rotor_exudyn.analysis.blade_loads import BladeLoads
+from rotor_exudyn.flight.solution import FlightSettings, FormulationFailure
+from rotor_exudyn.flight.trim import TrimTarget, pitch_link_first_guess, pitch_link_trim_jacobian
+from rotor_exudyn.multibody.blade import blade_geometry
+from rotor_exudyn.multibody.loads import BladeInputs, make_pre_step, nodal_load_map
+from rotor_exudyn.multibody.outputs import interpolation_matrix, root_angles, station_moments
+from rotor_exudyn.multibody.rotor import RotorModel, precone_rotation, stiffness_damping_factor
+
+
+@dataclass(frozen=True)
+class MultibodySolverSettings:
+    """Exudyn's time integration settings (the march itself is ``FlightSettings``)."""
+
+    spectral_radius: float = 0.8
+    newton_relative_tolerance: float = 1e-5
+    newton_max_iterations: int = 25
+
+
+class MultibodyFormulation:
+    """A ``RotorModel`` under ``BladeInputs``, marched revolution by revolution (module doc).
+
+    The controls are the pitch-link base heights z_b(psi) = z_0 + z_1c cos psi + z_1s sin psi [m].
+    """
+
+    name = "multibody"
+    control_unit = "m"
+
+    def __init__(self, model: RotorModel, inputs: BladeInputs, settings: FlightSettings,
+                 solver: MultibodySolverSettings = MultibodySolverSettings()):
+        if model.case.rotor.omega_rad_s <= 0.0:
+            raise ValueError("the periodic march needs a rotating rotor (omega_rad_s > 0)")
+        self.model, self.inputs, self.settings = model, inputs, settings
+        self.period_s = 2.0 * np.pi / model.case.rotor.omega_rad_s
+        self.step_s = self.period_s / settings.steps_per_rev
+        case = model.case
+        geometry_B = blade_geometry(case.blade.sections, case.blade.elements, case.tip, model.options.swept_elements)
+        stations_m = np.asarray(settings.stations_r_over_R) * case.rotor.radius_m
+        self._reader = _RevolutionReader(model, geometry_B, stations_m, settings.steps_per_rev)
+        load_maps = [nodal_load_map(blade.beam.geometry, case.blade.sections) for blade in model.blades]
+        self._on_azimuth = None
+        model.mbs.SetPreStepUserFunction(
+            make_pre_step(model, inputs, load_maps, self._observe, settings.ramp_revolutions * self.period_s)
+        )
+        self._simulation = _simulation_settings(settings, solver, self.period_s, self.step_s)
+        self._solver = exu.MainSolverImplicitSecondOrder()
+        self._initialised = False
+        self._revolution = 0
+        self._settling: float | None = None
+        _set_damping(model, None)
+
+    # --- the Formulation protocol ----------------------------------------------------------
+
+    def initial_controls(self, target: TrimTarget) -> np.ndarray:
+        if self.model.blades[0].base_constraint is None:
+            return np.zeros(3)
+        return pitch_link_first_guess(target, self.model.blades[0].horn_arm_m)
+
+    def trim_jacobian(self, loads: BladeLoads) -> np.ndarray:
+        return pitch_link_trim_jacobian(loads.psi_rad, loads.root_pitch_rad, self.model.blades[0].horn_arm_m)
+
+    def advance_revolution(self, controls, settling_ratio, on_azimuth=None) -> tuple[BladeLoads, ...]:
+        mbs = self.model.mbs
+        self.inputs.control.harmonics_m[:] = controls
+        if settling_ratio != self._settling:
+            _set_damping(self.model, settling_ratio)
+            self._settling = settling_ratio
+        self._on_azimuth = on_azimuth
+        if not self._initialised:
+            self._solver.InitializeSolver(mbs, self._simulation)
+            self._initialised = True
+        k = self._revolution
+        self._solver.it.startTime = k * self.period_s
+        self._solver.it.endTime = (k + 1) * self.period_s
+        try:
+            success = self._solver.SolveSteps(mbs, self._simulation)
+            error = ""
+        except (exu.SolverError, RuntimeError) as failure:   # Exudyn raises or returns False on Newton failure
+            success, error = False, f": {failure}"
+        if not success:
+            t_fail = float(self._solver.it.currentTime)
+            raise FormulationFailure(
+                f"Newton failed at t = {t_fail:.5f} s, azimuth {np.degrees(t_fail / self.period_s * 2.0 * np.pi) % 360.0:.1f} deg "
+                f"(revolution {k + 1}){error}"
+            )
+        self._revolution = k + 1
+        return self._reader.revolution(mbs, k * self.period_s, self.step_s)
+
+    @property
+    def newton_iterations_per_step(self) -> float:
+        steps = max(int(self._solver.it.currentStepIndex), 1)
+        return float(self._solver.it.newtonStepsCount / steps) if self._initialised else float("nan")
+
+    # -----------------------------------------------------------------------------------------
+
+    def _observe(self, mbs, t) -> bool:
+        if self._on_azimuth is not None:
+            self._on_azimuth((t / self.period_s % 1.0) * 360.0)
+        return True
+
+
+def _set_damping(model: RotorModel, settling_ratio: float | None) -> None:
+    """Nominal damping plus settling damping (``settling_ratio`` of critical of the rigid hinge
+    modes, and stiffness-proportionally at 5/rev for the elastic modes); nominal only for None."""
+    mbs, omega = model.mbs, model.case.rotor.omega_rad_s
+    for blade in model.blades:
+        if settling_ratio is None:
+            beta = stiffness_damping_factor(model.case, model.options)
+            if blade.bearing is not None:
+                mbs.SetObjectParameter(blade.bearing, "damping", blade.bearing_damping)
+        else:
+            beta = stiffness_damping_factor(model.case, model.options) + 2.0 * settling_ratio / (5.0 * omega)
+            # Extra damping at the lag hinge only: a heavily damped flap hinge acts as a clamp, and
+            # the clamped blade has a lightly damped cantilever flap mode near 1/rev that rings
+            # instead (measured); the clamped-lag blade's first mode is far from 1/rev.
+            if blade.bearing is not None:
+                extra = np.zeros((6, 6))
+                extra[5, 5] = 2.0 * settling_ratio * 0.3 * omega * model.lag_inertia_kgm2
+                mbs.SetObjectParameter(blade.bearing, "damping", blade.bearing_damping + extra)
+        for damper, unit in zip(blade.element_dampers, blade.element_damping_unit):
+            mbs.SetObjectParameter(damper, "damping", beta * unit)
+
+
+def _simulation_settings(settings: FlightSettings, solver: MultibodySolverSettings, period: float, h: float) -> exu.SimulationSettings:
+    simulation = exu.SimulationSettings()
+    integration = simulation.timeIntegration
+    # The step size is fixed by these two; the solver is then stepped one revolution at a time.
+    integration.numberOfSteps = settings.steps_per_rev * settings.max_revolutions
+    integration.endTime = period * settings.max_revolutions
+    integration.generalizedAlpha.spectralRadius = solver.spectral_radius
+    integration.verboseMode = 0
+    # Measured (docs/multibody_model.md): one Jacobian per step and a 1e-5 relative tolerance need
+    # 2.6 iterations per step against 3.3 at 1e-6 and 4.0 at 1e-8, and move the harmonics of the
+    # 8534 loads by at most 5e-4 against 1e-8, well inside the 2e-3 periodicity tolerance.
+    integration.newton.relativeTolerance = solver.newton_relative_tolerance
+    integration.newton.maxIterations = solver.newton_max_iterations
+    integration.newton.modifiedNewtonJacUpdatePerStep = True
+    integration.adaptiveStep = False
+    simulation.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    simulation.solution.file.write = False
+    simulation.solution.sensors.writePeriod = 0.5 * h
+    simulation.show.computationTime = False
+    return simulation
+
+
+def pitch_link_tension(force_vectors: np.ndarray) -> np.ndarray:
+    """Scalar pitch-link load, tension + [N], from Exudyn's spring-damper force vectors (n, 3).
+
+    Exudyn reports f v, with f the spring force (tension +) and v the unit vector from marker 0
+    (the base) to marker 1 (the horn). The link runs upwards from its base (by construction, and it
+    stays within far less than 90 deg of vertical), so the sign of f is the sign of the z component.
+    """
+    return np.sign(force_vectors[:, 2]) * np.linalg.norm(force_vectors, axis=1)
+
+
+class _RevolutionReader:
+    """Turns the sensors' stored data of one revolution into ``BladeLoads``."""
+
+    def __init__(self, model: RotorModel, geometry_B, station_r_m, steps_per_rev):
+        self.model = model
+        self.steps = steps_per_rev
+        self.station_r_m = station_r_m
+        positions = geometry_B.node_positions_m
+        mid_r = np.linalg.norm(0.5 * (positions[:-1, :2] + positions[1:, :2]), axis=1)
+        self.to_stations = interpolation_matrix(mid_r, station_r_m)
+        self.root_twist_B = geometry_B.node_rotations[0]
+        self.precone = precone_rotation(model.case.rotor.precone_rad)
+
+    def revolution(self, mbs, t_start, h) -> tuple[BladeLoads, ...]:
+        return tuple(self._blade(mbs, blade, t_start, h) for blade in self.model.blades)
+
+    def _rows(self, mbs, sensor, t_start, h):
+        """The samples t_start + h, ..., t_start + T: the states the revolution's steps computed,
+        all under the controls and damping of that revolution (each once: the solver writes the
+        sensors again when it is stepped on, so a boundary time can appear twice)."""
+        data = mbs.GetSensorStoredData(sensor)
+        times = data[:, 0]
+        first = int(np.searchsorted(times, t_start + 0.75 * h, side="left"))
+        last = int(np.searchsorted(times, t_start + self.steps * h + 0.25 * h, side="left"))
+        rows = data[first:last]
+        _, unique = np.unique(np.rint((rows[:, 0] - t_start) / h).astype(int), return_index=True)
+        rows = rows[unique]
+        if len(rows) != self.steps:
+            raise RuntimeError(f"sensor {sensor}: {len(rows)} samples in the revolution from t = {t_start} s, expected {self.steps}")
+        return rows
+
+    def _blade(self, mbs, blade, t_start, h) -> BladeLoads:
+        omega = self.model.case.rotor.omega_rad_s
+        rotation_rows = self._rows(mbs, blade.root_rotation_sensor, t_start, h)
+        t = rotation_rows[:, 0]
+        psi = omega * t + blade.azimuth_offset_rad
+        flap, lag, pitch = root_angles(rotation_rows[:, 1:].reshape(-1, 3, 3), psi, self.root_twist_B, self.precone)
+        link = (
+            pitch_link_tension(self._rows(mbs, blade.pitch_link_force_sensor, t_start, h)[:, 1:4])
+            if blade.pitch_link_force_sensor is not None else np.zeros_like(t)
+        )
+        torques = np.array([self._rows(mbs, s, t_start, h)[:, 1:4] for s in blade.element_moment_sensors])
+        flap_m, chord_m, torsion_m = station_moments(torques, self.to_stations)
+        # Order the samples by the blade's azimuth, starting at 0, on the integer step grid: the
+        # floating-point mod(psi, 2 pi) of psi = 2 pi k may come out as 2 pi - eps, which would
+        # shift the whole revolution by one sample (1 deg of phase).
+        step = np.rint((omega * t + blade.azimuth_offset_rad) / (2.0 * np.pi) * self.steps).astype(int) % self.steps
+        order = np.argsort(step, kind="stable")
+        return BladeLoads(
+            psi_rad=2.0 * np.pi * step[order] / self.steps,
+            root_flap_rad=flap[order], root_lag_rad=lag[order], root_pitch_rad=pitch[order],
+            pitch_link_N=link[order], station_r_over_R=self.station_r_m / self.model.case.rotor.radius_m,
+            flap_moment_Nm=flap_m[:, order], chord_moment_Nm=chord_m[:, order], torsion_Nm=torsion_m[:, order],
+        )
