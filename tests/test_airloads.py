@@ -565,3 +565,40 @@ def test_in_memory_grid_with_synthetic_provenance_is_flagged():
                        psi_rad=np.zeros(1), r_m=np.ones(1), normal_N_per_m=np.zeros((1, 1)),
                        chord_N_per_m=np.zeros((1, 1)), moment_Nm_per_m=np.zeros((1, 1)))
     assert grid.provenance.is_synthetic and grid.stacked().shape == (3, 1, 1)
+
+
+# --- [damping] ---------------------------------------------------------------------------------
+
+def write_damped_case(tmp_path: Path, damping: str) -> Path:
+    path = write_case(tmp_path)
+    path.write_text(path.read_text() + f"\n[damping]\n{damping}\n")
+    return path
+
+
+def test_damping_table_is_read_and_absent_keys_take_the_documented_defaults(tmp_path):
+    spec = load_flight_case_spec(write_damped_case(tmp_path, "flap_ratio = 0.04\nstructural_ratio = 0.01"))
+    assert (spec.damping.flap_ratio, spec.damping.lag_ratio) == (0.04, 0.0)
+    assert (spec.damping.structural_ratio, spec.damping.structural_frequency_per_rev) == (0.01, 5.0)
+
+
+def test_a_case_without_damping_table_adds_no_damping(tmp_path):
+    damping = load_flight_case_spec(write_case(tmp_path)).damping
+    assert (damping.flap_ratio, damping.lag_ratio, damping.structural_ratio) == (0.0, 0.0, 0.0)
+
+
+def test_shipped_cases_state_the_paper_flap_damping():
+    # Seed paper: 4 % critical in flap for counter 8534 (Fig. 7), 5 % for 9017 (Fig. 14).
+    assert load_flight_case_spec(SHIPPED["8534"]).damping.flap_ratio == 0.04
+    assert load_flight_case_spec(SHIPPED["9017"]).damping.flap_ratio == 0.05
+
+
+@pytest.mark.parametrize("line, key, problem", [
+    ("flap_ratio = 4.0", "damping.flap_ratio", "fraction of critical"),
+    ("lag_ratio = -0.01", "damping.lag_ratio", "must lie in [0, 1)"),
+    ("structural_ratio = 'one'", "damping.structural_ratio", "must be a number"),
+    ("structural_frequency_per_rev = 0.0", "damping.structural_frequency_per_rev", "must be > 0"),
+    ("flap_damping = 0.04", "damping.flap_damping", "did you mean"),
+])
+def test_bad_damping_values_name_the_key_and_value(tmp_path, line, key, problem):
+    with pytest.raises(CaseError, match=contains_all("case.toml", key, problem)):
+        load_flight_case_spec(write_damped_case(tmp_path, line))

@@ -70,8 +70,8 @@ def test_sectional_loads_follow_the_sign_conventions():
     p_flap, p_lag, t = 1.0e-2, 2.0e-1, 1.0e-2
     mbs, beam = _solve_cantilever(SECTION, 8, force=(0, p_lag, p_flap), torque=(t, 0, 0))
     loads = read_sectional_loads(mbs, beam)
-    assert np.allclose(loads.flap_moment_Nm, p_flap * (L - loads.s_m), rtol=1e-4)
-    assert np.allclose(loads.chord_moment_Nm, p_lag * (L - loads.s_m), rtol=1e-4)
+    assert np.allclose(loads.flap_moment_Nm, p_flap * (L - loads.radius_m), rtol=1e-4)
+    assert np.allclose(loads.chord_moment_Nm, p_lag * (L - loads.radius_m), rtol=1e-4)
     assert np.allclose(loads.torsion_Nm, t, rtol=1e-4)
     assert np.allclose(loads.shear_flap_N, p_flap, rtol=1e-4)
     assert np.allclose(loads.shear_lag_N, p_lag, rtol=1e-4)

@@ -34,7 +34,7 @@ def test_uniform_flap_load_gives_textbook_deflection_and_moment_signs(tmp_path):
     # curvature method on cubic elements (linear w'') is off by q h^2 / 12 at the element midpoints.
     h = L / model.mesh.elements
     np.testing.assert_allclose(loads.flap_moment_Nm, q0 * (L - x) ** 2 / 2, rtol=0, atol=1.01 * q0 * h**2 / 12)
-    assert np.abs(loads.chord_moment_Nm).max() < 1e-9 and np.abs(loads.torsion_moment_Nm).max() < 1e-9
+    assert np.abs(loads.chord_moment_Nm).max() < 1e-9 and np.abs(loads.torsion_Nm).max() < 1e-9
 
 
 def test_lead_load_gives_positive_chord_moment_and_pitched_section_couples(tmp_path):
@@ -57,7 +57,7 @@ def test_nose_up_tip_moment_gives_positive_torsion_and_pitch_link_tension(tmp_pa
     moment = 100.0
     steady = steady_state(model, 0.1, concentrated_load(model, L, moment_x_Nm=moment))
     loads = sectional_loads(model, steady.q, 3.0)
-    assert loads.torsion_moment_Nm[0] == pytest.approx(moment, rel=1e-6)
+    assert loads.torsion_Nm[0] == pytest.approx(moment, rel=1e-6)
     assert steady.root_pitch_rad(model) == pytest.approx(0.1 + moment / k_c, rel=1e-9)
     assert steady.q[model.mesh.node_dof(-1, "phi")] == pytest.approx(0.1 + moment / k_c + moment * L / GJ, rel=1e-9)
     # nose-up root rotation beyond the control lifts a leading-edge horn: link in tension, P = M / a

@@ -45,7 +45,11 @@ def collective():
     model = build_rotor(CASE, OPTIONS)
     target = TrimTarget(np.radians(8.0), 0.0, 0.0)
     inputs = BladeInputs(PitchLinkControl(), airloads=UNIFORM_NORMAL_LOAD)
-    solution = march(model, inputs, FlightSettings(max_revolutions=50, progress=False), trim=target)
+    # The checks below are statics of one instant, so the march goes on until the start-up flap
+    # oscillation (1.04/rev, 4 % damped) is gone: at the default 2e-3 it still moves the flap by
+    # 1.2 % of the coning at 1/rev, which tilts the centrifugal moment by as much.
+    settings = FlightSettings(max_revolutions=80, progress=False, periodic_tolerance=1e-4)
+    solution = march(model, inputs, settings, trim=target)
     return model, solution
 
 

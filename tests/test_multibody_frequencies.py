@@ -155,8 +155,8 @@ def test_steady_torsion_moments_at_collective_match_the_fem(runs, name):
     # Propeller moment (and, with the offset, the centrifugal moment of the offset mass) at 14.5 deg.
     identification, fem, steady, _ = runs(name, 14.5)
     loads = identification.steady.loads
-    radii = fem.mesh.node_x_m[0] + loads.s_m   # straight blades: arc length from the hinge
-    expected = sectional_loads(fem, steady.q, radii).torsion_moment_Nm
+    radii = loads.radius_m
+    expected = sectional_loads(fem, steady.q, radii).torsion_Nm
     scale = np.abs(expected).max()
     assert scale > 10.0   # the check is not vacuous: the propeller moment is there
     assert np.abs(loads.torsion_Nm - expected).max() < 0.01 * scale, np.column_stack([radii, loads.torsion_Nm, expected])

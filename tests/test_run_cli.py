@@ -45,3 +45,21 @@ def test_run_writes_partial_results_when_newton_fails(tmp_path, monkeypatch, cap
     assert summary["revolutions"] == 2 and summary["converged"] is False
     assert (out / "waveforms.csv").exists()
     assert "last complete revolution (2)" in capsys.readouterr().err
+
+
+def test_run_uses_the_damping_of_the_flight_case_it_is_given(tmp_path):
+    # A copy of counter 8534 in a folder of another name, with its own flap damping: the run must
+    # take the damping from this file (no lookup by folder name) and say so in the summary.
+    import shutil
+    from pathlib import Path
+
+    source = Path(__file__).resolve().parent.parent / "data" / "uh60a" / "c8534"
+    case_dir = tmp_path / "my_flight"
+    shutil.copytree(source, case_dir)
+    case = case_dir / "case.toml"
+    case.write_text(case.read_text().replace("flap_ratio = 0.04", "flap_ratio = 0.02"))
+    out = tmp_path / "run"
+    assert main(["run", str(case), "--out", str(out), "--max-revolutions", "2"]) == 1
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["damping"]["flap_ratio"] == 0.02 and summary["damping"]["lag_ratio"] == 0.05
+    assert summary["flight_case_file"] == str(case.resolve())

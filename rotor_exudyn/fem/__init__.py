@@ -13,7 +13,8 @@ Typical use::
     result = modes(model, steady, n=10)
 """
 from rotor_exudyn.fem.integrate import FullSystem, TimeHistory, integrate_hht
-from rotor_exudyn.fem.loads import SectionalLoads, concentrated_load, distributed_loads, pitch_link_load_N, sectional_loads
+from rotor_exudyn.analysis.sectional_loads import SectionalLoads
+from rotor_exudyn.fem.loads import concentrated_load, distributed_loads, pitch_link_load_N, sectional_loads
 from rotor_exudyn.fem.model import FemModel, build_model, state_arrays
 from rotor_exudyn.fem.modes import LinearSystem, Modes, linearise, modes
 from rotor_exudyn.fem.reduction import ModalModel, modal_model

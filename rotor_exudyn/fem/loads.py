@@ -22,28 +22,13 @@ i.e. M_flap = EI_flap w'', M_chord = EI_lag v'', M_x = GJ phi' in the section fr
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
+from rotor_exudyn.analysis.sectional_loads import SectionalLoads
 from rotor_exudyn.fem.assembly import assemble_vector
 from rotor_exudyn.fem.element import gauss_fields
 from rotor_exudyn.fem.mesh import FIELD, element_field_map
 from rotor_exudyn.fem.model import FemModel
-
-
-@dataclass(frozen=True, eq=False)
-class SectionalLoads:
-    """Stress resultants at given radii (conventions.md signs), shape (k,) for one state or (nt, k).
-
-    radius_m : (k,) [m]; axial_force_N [N]; flap_moment_Nm, chord_moment_Nm, torsion_moment_Nm [N m]
-    """
-
-    radius_m: np.ndarray
-    axial_force_N: np.ndarray
-    flap_moment_Nm: np.ndarray
-    chord_moment_Nm: np.ndarray
-    torsion_moment_Nm: np.ndarray
 
 
 def distributed_loads(model: FemModel, q: np.ndarray, f_y, f_z, m_x) -> np.ndarray:
@@ -97,9 +82,9 @@ def sectional_loads(model: FemModel, q: np.ndarray, radius_m) -> SectionalLoads:
     k_tors = z[..., FIELD["dphi"]] + ddv * dw
     e_a = mesh.tc_offset_m[elements]
     axial = mesh.EA_N[elements] * (eps - e_a * k_chord)
-    return SectionalLoads(radius_m=radii, axial_force_N=axial, flap_moment_Nm=mesh.EI_flap_Nm2[elements] * k_flap,
+    return SectionalLoads(radius_m=radii, axial_N=axial, flap_moment_Nm=mesh.EI_flap_Nm2[elements] * k_flap,
                           chord_moment_Nm=mesh.EI_lag_Nm2[elements] * k_chord - e_a * axial,
-                          torsion_moment_Nm=mesh.GJ_Nm2[elements] * k_tors)
+                          torsion_Nm=mesh.GJ_Nm2[elements] * k_tors)
 
 
 def pitch_link_load_N(model: FemModel, q: np.ndarray, control_rad: float) -> np.ndarray:

@@ -20,6 +20,7 @@ import exudyn as exu
 import exudyn.itemInterface as eii
 from exudyn.rigidBodyUtilities import EulerParameters2RotationMatrix, RotationMatrix2EulerParameters
 
+from rotor_exudyn.analysis.sectional_loads import SectionalLoads
 from rotor_exudyn.conventions import rotation_about_x
 from rotor_exudyn.inputs import Section, SectionTable
 
@@ -64,29 +65,6 @@ class BeamHandles:
     nodes: tuple[int, ...]
     elements: tuple[int, ...]
     geometry: BeamGeometry
-
-
-@dataclass(frozen=True)
-class SectionalLoads:
-    """Section resultants at the element mid-points, in the deformed section frame.
-
-    Exudyn's geometrically exact element has constant strains, hence constant resultants, along
-    each element; the mid-point is where they are second-order accurate.
-
-    Fields
-    ------
-    s_m : (n,) arc length of the element mid-points from the beam root, reference geometry [m]
-    axial_N, shear_lag_N, shear_flap_N : (n,) tension and shears along section y and z [N]
-    torsion_Nm, flap_moment_Nm, chord_moment_Nm : (n,) moments, signs of docs/conventions.md [N m]
-    """
-
-    s_m: np.ndarray
-    axial_N: np.ndarray
-    shear_lag_N: np.ndarray
-    shear_flap_N: np.ndarray
-    torsion_Nm: np.ndarray
-    flap_moment_Nm: np.ndarray
-    chord_moment_Nm: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -290,17 +268,19 @@ def clamp_node_to_ground(mbs, node: int) -> int:
 
 
 def read_sectional_loads(mbs, beam: BeamHandles) -> SectionalLoads:
-    """Section resultants of every element of ``beam`` in the current state."""
+    """Section resultants at the element mid-points in the current state (constant along each
+    element: Exudyn's geometrically exact element has constant strains; the mid-point is where
+    they are second-order accurate)."""
     force = np.array(
         [mbs.GetObjectOutputBody(e, exu.OutputVariableType.ForceLocal, localPosition=[0.0, 0.0, 0.0]) for e in beam.elements]
     )
     torque = np.array(
         [mbs.GetObjectOutputBody(e, exu.OutputVariableType.TorqueLocal, localPosition=[0.0, 0.0, 0.0]) for e in beam.elements]
     )
-    lengths = beam.geometry.element_lengths_m
-    s_mid = np.cumsum(lengths) - 0.5 * lengths
+    positions = beam.geometry.node_positions_m
+    mid_radius = np.linalg.norm(0.5 * (positions[:-1, :2] + positions[1:, :2]), axis=1)
     return SectionalLoads(
-        s_m=s_mid,
+        radius_m=mid_radius,
         axial_N=force[:, 0],
         shear_lag_N=force[:, 1],
         shear_flap_N=force[:, 2],

@@ -119,23 +119,21 @@ class MultibodyFormulation:
 
 
 def _set_damping(model: RotorModel, settling_ratio: float | None) -> None:
-    """Nominal damping plus settling damping (``settling_ratio`` of critical of the rigid hinge
-    modes, and stiffness-proportionally at 5/rev for the elastic modes); nominal only for None."""
+    """Nominal damping plus settling damping; nominal only for None.
+
+    Settling adds ``settling_ratio`` of critical to the rigid lag mode (through the span dampers)
+    and stiffness-proportional damping of that ratio at 5/rev to the elastic modes. No extra flap
+    damping: a heavily damped flap acts as a clamp, and the clamped blade has a lightly damped
+    cantilever flap mode near 1/rev that rings instead (measured); the lag mode is far from 1/rev.
+    """
     mbs, omega = model.mbs, model.case.rotor.omega_rad_s
+    beta = stiffness_damping_factor(model.case, model.options)
+    if settling_ratio is not None:
+        beta += 2.0 * settling_ratio / (5.0 * omega)
     for blade in model.blades:
-        if settling_ratio is None:
-            beta = stiffness_damping_factor(model.case, model.options)
-            if blade.bearing is not None:
-                mbs.SetObjectParameter(blade.bearing, "damping", blade.bearing_damping)
-        else:
-            beta = stiffness_damping_factor(model.case, model.options) + 2.0 * settling_ratio / (5.0 * omega)
-            # Extra damping at the lag hinge only: a heavily damped flap hinge acts as a clamp, and
-            # the clamped blade has a lightly damped cantilever flap mode near 1/rev that rings
-            # instead (measured); the clamped-lag blade's first mode is far from 1/rev.
-            if blade.bearing is not None:
-                extra = np.zeros((6, 6))
-                extra[5, 5] = 2.0 * settling_ratio * 0.3 * omega * model.lag_inertia_kgm2
-                mbs.SetObjectParameter(blade.bearing, "damping", blade.bearing_damping + extra)
+        for damper, (stiffness, damping) in zip(blade.span_dampers, model.span_damping(blade, settling_ratio or 0.0)):
+            mbs.SetObjectParameter(damper, "stiffness", stiffness)
+            mbs.SetObjectParameter(damper, "damping", damping)
         for damper, unit in zip(blade.element_dampers, blade.element_damping_unit):
             mbs.SetObjectParameter(damper, "damping", beta * unit)
 
@@ -213,7 +211,9 @@ class _RevolutionReader:
             pitch_link_tension(self._rows(mbs, blade.pitch_link_force_sensor, t_start, h)[:, 1:4])
             if blade.pitch_link_force_sensor is not None else np.zeros_like(t)
         )
-        torques = np.array([self._rows(mbs, s, t_start, h)[:, 1:4] for s in blade.element_moment_sensors])
+        # Section moment = elastic part (the element's resultant) + viscous part (its structural damper).
+        torques = np.array([self._rows(mbs, s, t_start, h)[:, 1:4] + self._rows(mbs, d, t_start, h)[:, 1:4]
+                            for s, d in zip(blade.element_moment_sensors, blade.damper_moment_sensors)])
         flap_m, chord_m, torsion_m = station_moments(torques, self.to_stations)
         # Order the samples by the blade's azimuth, starting at 0, on the integer step grid: the
         # floating-point mod(psi, 2 pi) of psi = 2 pi k may come out as 2 pi - eps, which would

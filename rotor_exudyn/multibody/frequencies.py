@@ -66,7 +66,8 @@ import exudyn.itemInterface as eii
 
 from rotor_exudyn.conventions import rotation_about_x
 from rotor_exudyn.inputs import RotorCase
-from rotor_exudyn.multibody.beam import SectionalLoads, lumped_section_masses, read_sectional_loads
+from rotor_exudyn.analysis.sectional_loads import SectionalLoads
+from rotor_exudyn.multibody.beam import lumped_section_masses, read_sectional_loads
 from rotor_exudyn.multibody.blade import rotation_about_z
 from rotor_exudyn.multibody.formulation import pitch_link_tension
 from rotor_exudyn.multibody.outputs import root_angles
@@ -423,16 +424,8 @@ def rigid_hinge_frequencies(model: RotorModel) -> tuple[float, float]:
     nu_beta^2 = 1 + e S / I + K_beta / (I Omega^2), nu_zeta^2 = e S / I + K_zeta / (I Omega^2), with
     S and I the first and second mass moments about the hinge (a floor of 0.1/rev for the lag).
     """
-    case, omega = model.case, model.case.rotor.omega_rad_s
-    geometry = model.blades[0].beam.geometry
-    mid = 0.5 * (geometry.node_positions_m[:-1] + geometry.node_positions_m[1:])
-    mass = np.array([s.mass_kg_per_m for s in geometry.element_sections]) * geometry.element_lengths_m
-    hinge = case.rotor.hinge_offset_m if case.rotor.root == "articulated" else 0.0
-    first = float((mass * (np.linalg.norm(mid[:, :2], axis=1) - hinge)).sum())
-    inertia = model.flap_inertia_kgm2
-    flap2 = 1.0 + hinge * first / inertia + case.root.flap_spring_Nm_per_rad / (inertia * omega**2)
-    lag2 = hinge * first / inertia + case.root.lag_spring_Nm_per_rad / (inertia * omega**2)
-    return float(np.sqrt(flap2)), float(max(np.sqrt(lag2), 0.1))
+    modes = model.hinge_modes
+    return modes.flap_per_rev, max(modes.lag_per_rev, 0.1)
 
 
 def _pitch_inertia(model: RotorModel) -> float:

@@ -35,6 +35,7 @@ import exudyn as exu
 import exudyn.itemInterface as eii
 from exudyn.rigidBodyUtilities import RotationMatrix2EulerParameters
 
+from rotor_exudyn.flight.damping import RigidHingeModes, distributed_dampers, rigid_hinge_modes
 from rotor_exudyn.inputs import RotorCase
 from rotor_exudyn.inputs.damping import DampingSpec
 from rotor_exudyn.multibody.beam import BeamHandles, add_beam, rigid_rotation_velocities
@@ -82,15 +83,20 @@ class BladeHandles:
     node_forces: tuple[int, ...]     # body-fixed airload forces, one per node
     node_torques: tuple[int, ...]    # body-fixed airload moments, one per node
     element_moment_sensors: tuple[int, ...]
+    damper_moment_sensors: tuple[int, ...]   # torque of each element's structural damper (J0 frame)
     element_force_sensors: tuple[int, ...]
     root_rotation_sensor: int
     pitch_link_force_sensor: int | None
     root_frame_R: np.ndarray         # (3, 3) reference frame of the root node in the blade's rotating frame
     horn_arm_m: float                # signed horn arm (+ leading-edge link)
+    horn_local_m: np.ndarray | None  # (3,) horn point in the root node's frame (None without pitch link)
     pitch_link_stiffness_N_per_m: float
     element_dampers: tuple[int, ...]
     element_damping_unit: tuple[np.ndarray, ...]   # per damper: damping matrix per unit beta [N m s/rad]
     bearing_damping: np.ndarray | None              # (6, 6) nominal bearing damping
+    span_dampers: tuple[int, ...]                   # one per node: distributed flap and lag damping
+    span_flap_unit_N_s_per_m: np.ndarray            # (n_nodes,) flap damper per unit damping ratio
+    span_lag_unit_N_s_per_m: np.ndarray             # (n_nodes,) lag damper per unit damping ratio
 
 
 @dataclass(frozen=True)
@@ -104,6 +110,16 @@ class RotorModel:
     blades: tuple[BladeHandles, ...]
     flap_inertia_kgm2: float         # I_beta about the flap hinge, for damping ratios
     lag_inertia_kgm2: float
+    hinge_modes: RigidHingeModes     # rigid flap and lag modes about the hinge
+
+    def span_damping(self, blade: BladeHandles, lag_extra_ratio: float = 0.0) -> list[tuple[np.ndarray, np.ndarray]]:
+        """(stiffness, damping) 6x6 of each span damper of ``blade``: the case's flap and lag
+        ratios, plus ``lag_extra_ratio`` of lag damping (settling); ``add_span_dampers``."""
+        damping = self.options.damping
+        omega = self.case.rotor.omega_rad_s
+        flap = damping.flap_ratio * blade.span_flap_unit_N_s_per_m
+        lag = (damping.lag_ratio + lag_extra_ratio) * blade.span_lag_unit_N_s_per_m
+        return [span_damper_matrices(c_flap, c_lag, omega) for c_flap, c_lag in zip(flap, lag)]
 
 
 def build_rotor(case: RotorCase, options: MultibodyOptions = MultibodyOptions(), blades: int | None = None) -> RotorModel:
@@ -113,12 +129,13 @@ def build_rotor(case: RotorCase, options: MultibodyOptions = MultibodyOptions(),
     hub_node, hub_body = _add_hub(mbs, omega)
     count = case.rotor.blades if blades is None else blades
     geometry = blade_geometry(case.blade.sections, case.blade.elements, case.tip, options.swept_elements)
-    i_flap, i_lag = _hinge_inertias(geometry, case.rotor.hinge_offset_m)
+    modes = _hinge_modes(case, geometry)
+    i_flap = i_lag = modes.inertia_kgm2
     handles = tuple(
-        _add_blade(mbs, case, options, hub_body, geometry, 2.0 * np.pi * k / count, i_flap, i_lag) for k in range(count)
+        _add_blade(mbs, case, options, hub_body, geometry, 2.0 * np.pi * k / count, modes) for k in range(count)
     )
     mbs.Assemble()
-    return RotorModel(mbs, case, options, hub_node, handles, i_flap, i_lag)
+    return RotorModel(mbs, case, options, hub_node, handles, i_flap, i_lag, modes)
 
 
 def _add_hub(mbs, omega: float) -> tuple[int, int]:
@@ -136,16 +153,16 @@ def _add_hub(mbs, omega: float) -> tuple[int, int]:
     return node, body
 
 
-def _hinge_inertias(geometry, hinge_m: float) -> tuple[float, float]:
-    """Flap and lag inertias of the (rigid) blade about the hinge: sum of m dL (r - e)^2 [kg m^2]."""
+def _hinge_modes(case: RotorCase, geometry) -> RigidHingeModes:
+    """Rigid flap and lag modes about the hinge from the element masses at their mid-points."""
     mid = 0.5 * (geometry.node_positions_m[:-1] + geometry.node_positions_m[1:])
-    arm2 = ((mid - np.array([hinge_m, 0.0, 0.0])) ** 2).sum(axis=1)
     mass = np.array([s.mass_kg_per_m for s in geometry.element_sections]) * geometry.element_lengths_m
-    inertia = float((mass * arm2).sum())
-    return inertia, inertia
+    hinge = case.rotor.hinge_offset_m if case.rotor.root == "articulated" else 0.0
+    return rigid_hinge_modes(np.linalg.norm(mid[:, :2], axis=1), mass, hinge, case.rotor.omega_rad_s,
+                             case.root.flap_spring_Nm_per_rad, case.root.lag_spring_Nm_per_rad)
 
 
-def _add_blade(mbs, case, options, hub_body, geometry_B, psi_k, i_flap, i_lag) -> BladeHandles:
+def _add_blade(mbs, case, options, hub_body, geometry_B, psi_k, modes: RigidHingeModes) -> BladeHandles:
     omega = case.rotor.omega_rad_s
     to_R = rotation_about_z(psi_k) @ precone_rotation(case.rotor.precone_rad)
     geometry = _transform(geometry_B, to_R)
@@ -153,8 +170,8 @@ def _add_blade(mbs, case, options, hub_body, geometry_B, psi_k, i_flap, i_lag) -
     beam = add_beam(mbs, geometry, offset_masses=offsets, omega_rad_s=omega, initial_displacement_m=centrifugal_stretch(geometry, omega))
     root_node = beam.nodes[0]
     root_frame_R = geometry.node_rotations[0]
-    root_joint, bearing = _add_root(mbs, case, options, hub_body, beam, root_frame_R, i_flap, i_lag)
-    pitch_link, base_node, base_constraint, arm, k_pl = _add_pitch_link(mbs, case, options, hub_body, root_node, to_R, geometry_B)
+    root_joint, bearing = _add_root(mbs, case, hub_body, beam, root_frame_R)
+    pitch_link, base_node, base_constraint, arm, k_pl, horn_local = _add_pitch_link(mbs, case, options, hub_body, root_node, to_R, geometry_B)
     lag_damper = _add_lag_damper(mbs, case, hub_body, beam, to_R)
     node_forces, node_torques = _add_node_loads(mbs, beam)
     moment_sensors = tuple(_element_sensor(mbs, e, exu.OutputVariableType.TorqueLocal) for e in beam.elements)
@@ -166,11 +183,17 @@ def _add_blade(mbs, case, options, hub_body, geometry_B, psi_k, i_flap, i_lag) -
         eii.SensorObject(objectNumber=pitch_link, outputVariableType=exu.OutputVariableType.Force, storeInternal=True, writeToFile=False)
     )
     dampers, unit = _add_element_dampers(mbs, beam, stiffness_damping_factor(case, options))
+    # The structural damper of an element carries the viscous part of its section moment.
+    damper_sensors = tuple(
+        mbs.AddSensor(eii.SensorObject(objectNumber=d, outputVariableType=exu.OutputVariableType.TorqueLocal, storeInternal=True, writeToFile=False))
+        for d in dampers
+    )
     bearing_damping = None if bearing is None else np.asarray(mbs.GetObjectParameter(bearing, "damping"))
+    span = _add_span_dampers(mbs, case, options, hub_body, beam, modes)
     return BladeHandles(
         psi_k, beam, root_joint, bearing, pitch_link, base_node, base_constraint, lag_damper, node_forces, node_torques,
-        moment_sensors, force_sensors, root_sensor, link_sensor, root_frame_R, arm, k_pl,
-        dampers, unit, bearing_damping,
+        moment_sensors, damper_sensors, force_sensors, root_sensor, link_sensor, root_frame_R, arm, horn_local, k_pl,
+        dampers, unit, bearing_damping, *span,
     )
 
 
@@ -233,7 +256,7 @@ def _transform(geometry, rotation):
     )
 
 
-def _add_root(mbs, case, options, hub_body, beam, root_frame, i_flap, i_lag):
+def _add_root(mbs, case, hub_body, beam, root_frame):
     """Clamp (hingeless) or spherical joint plus elastomeric bearing springs (articulated)."""
     position = beam.geometry.node_positions_m[0]
     pose = exu.HT(rotation=root_frame, translation=position)
@@ -251,33 +274,73 @@ def _add_root(mbs, case, options, hub_body, beam, root_frame, i_flap, i_lag):
     joint = mbs.AddObject(
         eii.ObjectJointGeneric(markerNumbers=[hub_marker, root_marker], constrainedAxes=[1, 1, 1, int(lock_pitch), 0, 0])
     )
-    omega = case.rotor.omega_rad_s
-    flap_damper = root.flap_damper_Nms_per_rad + 2.0 * options.damping.flap_ratio * _rigid_flap_frequency(case) * omega * i_flap
-    lag_damper = root.lag_damper_Nms_per_rad + 2.0 * options.damping.lag_ratio * max(_rigid_lag_frequency(case), 0.1) * omega * i_lag
+    # Only the bearing hardware's own dampers here: the flap and lag damping ratios of the flight
+    # case act along the span (``_add_span_dampers``), not as hinge dashpots.
     stiffness = np.diag([0.0, 0.0, 0.0, pitch_spring, root.flap_spring_Nm_per_rad, root.lag_spring_Nm_per_rad])
-    damping = np.diag([0.0, 0.0, 0.0, root.pitch_bearing_damper_Nms_per_rad, flap_damper, lag_damper])
+    damping = np.diag([0.0, 0.0, 0.0, root.pitch_bearing_damper_Nms_per_rad, root.flap_damper_Nms_per_rad, root.lag_damper_Nms_per_rad])
     bearing = mbs.AddObject(
         eii.ObjectConnectorRigidBodySpringDamper(markerNumbers=[hub_marker, root_marker], stiffness=stiffness, damping=damping)
     )
     return joint, bearing
 
 
-def _rigid_flap_frequency(case) -> float:
-    """Rigid flap frequency of a uniform blade hinged at e, nu^2 = 1 + 3 e / (2 (R - e)) [per rev]."""
-    e, radius = case.rotor.hinge_offset_m, case.rotor.radius_m
-    return float(np.sqrt(1.0 + 1.5 * e / (radius - e)))
+def _add_span_dampers(mbs, case, options, hub_body, beam, modes: RigidHingeModes):
+    """Flap and lag dampers distributed along the span (``rotor_exudyn.flight.damping``).
+
+    One ``ObjectConnectorRigidBodySpringDamper`` per node, from a hub point at the node's
+    reference position to the node, in a hub-fixed frame (radial, tangential, shaft) of that
+    node: damping c_lag along the tangent and c_flap along the shaft, lumped with the node's
+    share of the span. Exudyn's connector damps the velocity difference v_node - v_hub point
+    expressed in the hub frame, which for a node displaced by d from its hub point includes the
+    transport term Omega x d (measured: c Omega d_radial along the tangent for a node carried
+    rigidly 0.1 m outboard of its hub point). The stiffness entry -c_lag Omega (tangential force
+    from radial displacement) removes it, so the damper sees the velocity relative to the rotating
+    frame only, and a blade at rest in the rotating frame feels no damping force.
+
+    Returns the connectors and their flap and lag coefficients per unit damping ratio [N s/m].
+    """
+    count = len(beam.nodes)
+    if case.rotor.root != "articulated":
+        if options.damping.flap_ratio > 0.0 or options.damping.lag_ratio > 0.0:
+            raise ValueError("flap_ratio and lag_ratio damp the rigid hinge modes of an articulated blade; "
+                             f"{case.source} has a {case.rotor.root} root")
+        return (), np.zeros(count), np.zeros(count)
+    omega, hinge = case.rotor.omega_rad_s, case.rotor.hinge_offset_m
+    if modes.lag_per_rev <= 0.0 and options.damping.lag_ratio > 0.0:
+        raise ValueError("lag_ratio needs a rigid lag mode: the hinge offset and lag spring are zero")
+    positions = beam.geometry.node_positions_m
+    lengths = beam.geometry.element_lengths_m
+    share = 0.5 * (np.concatenate([[0.0], lengths]) + np.concatenate([lengths, [0.0]]))
+    radius = np.linalg.norm(positions[:, :2], axis=1)
+    flap_unit = distributed_dampers(radius, share, hinge, modes.inertia_kgm2, modes.flap_per_rev, omega, 1.0)
+    lag_unit = distributed_dampers(radius, share, hinge, modes.inertia_kgm2, modes.lag_per_rev, omega, 1.0)
+    damping = options.damping
+    dampers = []
+    for node, position, c_flap, c_lag in zip(beam.nodes, positions, damping.flap_ratio * flap_unit, damping.lag_ratio * lag_unit):
+        radial = np.array([position[0], position[1], 0.0]) / np.linalg.norm(position[:2])
+        frame = np.column_stack([radial, np.cross([0.0, 0.0, 1.0], radial), [0.0, 0.0, 1.0]])
+        # The connector acts in marker 0's frame: the hub point carries the node's (radial, tangential, shaft) frame.
+        hub_point = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=hub_body, localHT=exu.HT(rotation=frame, translation=position)))
+        node_marker = mbs.AddMarker(eii.MarkerNodeRigid(nodeNumber=node))
+        stiffness, damping_matrix = span_damper_matrices(c_flap, c_lag, omega)
+        dampers.append(mbs.AddObject(eii.ObjectConnectorRigidBodySpringDamper(
+            markerNumbers=[hub_point, node_marker], stiffness=stiffness, damping=damping_matrix)))
+    return tuple(dampers), flap_unit, lag_unit
 
 
-def _rigid_lag_frequency(case) -> float:
-    e, radius = case.rotor.hinge_offset_m, case.rotor.radius_m
-    return float(np.sqrt(1.5 * e / (radius - e)))
+def span_damper_matrices(c_flap: float, c_lag: float, omega: float) -> tuple[np.ndarray, np.ndarray]:
+    """Stiffness and damping (6x6, local radial/tangential/shaft) of one span damper (``_add_span_dampers``)."""
+    stiffness, damping = np.zeros((6, 6)), np.zeros((6, 6))
+    damping[1, 1], damping[2, 2] = c_lag, c_flap
+    stiffness[1, 0] = -c_lag * omega
+    return stiffness, damping
 
 
 def _add_pitch_link(mbs, case, options, hub_body, root_node, to_R, geometry_B):
     """Horn point on the blade root, vertical pitch link to a base point displaced along hub z."""
     root = case.root
     if case.rotor.root == "hingeless" or root.pitch_horn_arm_m == 0.0 or root.control_stiffness_Nm_per_rad <= 0.0:
-        return None, None, None, 0.0, 0.0
+        return None, None, None, 0.0, 0.0, None
     arm = root.pitch_horn_arm_m
     k_pl = root.control_stiffness_Nm_per_rad / arm**2
     # Without a horn radius the horn sits at the hinge radius (the pitch bearing), not at r = 0.
@@ -289,7 +352,8 @@ def _add_pitch_link(mbs, case, options, hub_body, root_node, to_R, geometry_B):
     horn_body = mbs.AddObject(
         eii.ObjectRigidBody(nodeNumber=root_node, mass=HORN_BODY_MASS_KG, inertia=[1e-6] * 3 + [0.0] * 3)
     )
-    horn_marker = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=horn_body, localPosition=list(root_rotation.T @ (horn - root_position))))
+    horn_local = root_rotation.T @ (horn - root_position)
+    horn_marker = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=horn_body, localPosition=list(horn_local)))
     base = horn - np.array([0.0, 0.0, options.pitch_link_length_m])
     base_node = mbs.AddNode(
         eii.NodeRigidBodyEP(
@@ -315,7 +379,7 @@ def _add_pitch_link(mbs, case, options, hub_body, root_node, to_R, geometry_B):
             referenceLength=options.pitch_link_length_m,
         )
     )
-    return link, base_node, constraint, arm, k_pl
+    return link, base_node, constraint, arm, k_pl, horn_local
 
 
 def _add_lag_damper(mbs, case, hub_body, beam, to_R):
