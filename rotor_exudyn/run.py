@@ -14,11 +14,12 @@ from pathlib import Path
 
 import numpy as np
 
-from rotor_exudyn.airloads import FlightCase, load_flight_case
+from rotor_exudyn.airloads import AirloadField, FlightCase, integrate_rotor, load_flight_case
 from rotor_exudyn.analysis.blade_loads import summary_stations, write_blade_loads
 from rotor_exudyn.analysis.harmonics import harmonics
 from rotor_exudyn.flight import (
-    FlightInputsInfo, FlightSettings, FlightSolution, FlightSolutionError, TrimTarget, damper_force, flight_airloads, solve_flight,
+    FlightInputsInfo, FlightInterrupted, FlightSettings, FlightSolution, FlightSolutionError, TrimTarget, damper_force,
+    flight_airloads, solve_flight,
 )
 from rotor_exudyn.inputs import CaseError, RotorCase, load_case
 from rotor_exudyn.plots import write_blade_load_plots
@@ -26,6 +27,24 @@ from rotor_exudyn.plots import write_blade_load_plots
 FORMULATIONS = ("multibody",)
 # Radius and rotor speed of the blade file and the flight file must agree to this fraction.
 CONSISTENCY_RTOL = 1e-3
+# The airloads' integrated thrust must match the flight's weight to this fraction. Thrust and
+# weight differ in flight by the fuselage download, the disc tilt and the measurement (a few to
+# about 15 %); a unit slip (kN/m under N/m headers) is a factor of 1000.
+THRUST_WEIGHT_MARGIN = 0.3
+
+
+@dataclass(frozen=True)
+class ThrustCheck:
+    """The airloads' thrust against the flight's weight (``check_thrust``)."""
+
+    thrust_N: float
+    weight_N: float
+    margin: float
+    enforced: bool      # False when the user opted out
+
+    @property
+    def ratio(self) -> float:
+        return self.thrust_N / self.weight_N
 
 
 @dataclass(frozen=True)
@@ -36,6 +55,7 @@ class FlightRun:
     flight: FlightCase
     settings: FlightSettings
     solution: FlightSolution
+    thrust: ThrustCheck
 
 
 class FlightRunError(RuntimeError):
@@ -46,28 +66,50 @@ class FlightRunError(RuntimeError):
         self.partial = partial
 
 
+class FlightRunInterrupted(FlightRunError):
+    """The user interrupted the run; ``partial`` as for ``FlightRunError``."""
+
+
 def run_flight(rotor_case: RotorCase | str | Path, flight: FlightCase | str | Path, formulation: str = "multibody",
-               settings: FlightSettings = FlightSettings(), blades: int = 1) -> FlightRun:
+               settings: FlightSettings = FlightSettings(), blades: int = 1, check_thrust_weight: bool = True) -> FlightRun:
     """``blades`` blades of ``rotor_case`` under ``flight``, trimmed and marched to periodic.
+
+    ``check_thrust_weight`` False accepts airloads whose thrust disagrees with the weight (the
+    check's result is recorded in the run either way).
 
     Raises
     ------
     CaseError
-        For inconsistent files (radius, rotor speed, a damper force without damper geometry).
+        For inconsistent files (radius, rotor speed, blade count, a damper force without damper
+        geometry) and airloads whose thrust is not the flight's weight within the margin.
     FlightRunError
-        When the solver fails, with the revolutions completed before the failure.
+        When the solver fails (``FlightRunInterrupted`` on Ctrl-C), with the revolutions completed.
     """
     rotor_case = rotor_case if isinstance(rotor_case, RotorCase) else load_case(rotor_case)
     flight = flight if isinstance(flight, FlightCase) else load_flight_case(flight)
     check_consistent(rotor_case, flight)
+    thrust = check_thrust(flight, enforce=check_thrust_weight)
     model = build_formulation(formulation, rotor_case, flight, settings, blades)
     target = TrimTarget.from_controls(flight.spec.controls)
     try:
         solution = solve_flight(model, target, settings, inputs_info(flight))
     except FlightSolutionError as error:
-        partial = None if error.partial is None else FlightRun(rotor_case, flight, settings, error.partial)
-        raise FlightRunError(str(error), partial) from error
-    return FlightRun(rotor_case, flight, settings, solution)
+        partial = None if error.partial is None else FlightRun(rotor_case, flight, settings, error.partial, thrust)
+        kind = FlightRunInterrupted if isinstance(error, FlightInterrupted) else FlightRunError
+        raise kind(str(error), partial) from error
+    return FlightRun(rotor_case, flight, settings, solution, thrust)
+
+
+def check_thrust(flight: FlightCase, enforce: bool = True, margin: float = THRUST_WEIGHT_MARGIN) -> ThrustCheck:
+    """The airloads' integrated thrust against the flight's weight; outside ``margin`` an error."""
+    spec = flight.spec
+    field = AirloadField.from_grid(flight.airloads, spec.rotor, spec.moment_axis)
+    check = ThrustCheck(integrate_rotor(field, spec).thrust_N, spec.flight.weight_N, margin, enforce)
+    if enforce and not abs(check.ratio - 1.0) <= margin:
+        raise CaseError(flight.airloads.source, "", f"the airloads' thrust {check.thrust_N:.6g} N is {check.ratio:.3g} times the "
+                        f"flight's weight_N {check.weight_N:.6g} N of {spec.source} (allowed {margin:.0%}): are the units N/m "
+                        "and N m/m? (--allow-thrust-mismatch accepts it and records it)")
+    return check
 
 
 def build_formulation(name: str, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings, blades: int):
@@ -93,6 +135,9 @@ def check_consistent(rotor_case: RotorCase, flight: FlightCase) -> None:
         if abs(structural - flown) > CONSISTENCY_RTOL * abs(structural):
             raise CaseError(rotor_case.source, f"rotor.{name}",
                             f"differs from the flight case {spec.source} ({flown} {unit})", structural)
+    if rotor_case.rotor.blades != spec.rotor.blades:
+        raise CaseError(rotor_case.source, "rotor.blades", f"differs from the flight case {spec.source} ({spec.rotor.blades})",
+                        rotor_case.rotor.blades)
     if rotor_case.root.lag_damper_hub_point_m is None:
         # The flight case carries a damper force; without the damper's geometry it would be dropped.
         raise CaseError(rotor_case.source, "[root]",
@@ -121,15 +166,32 @@ def _degrees(values) -> dict:
     return dict(zip(("theta_0", "theta_1c", "theta_1s"), (float(v) for v in np.degrees(values))))
 
 
-def summary(run: FlightRun) -> dict:
-    """The JSON summary of the ``run`` command."""
+def _shown(path: Path) -> str:
+    """A path as outputs show it: relative to the working directory when below it, else its name
+    (no absolute paths, so that identical runs write identical files)."""
+    try:
+        return str(Path(path).resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return Path(path).name
+
+
+def status(run: FlightRun, failure: str | None = None) -> str | None:
+    """"PARTIAL (...)" or "NOT CONVERGED" for results that are not a converged solution, else None."""
+    if failure is not None:
+        return f"PARTIAL: {failure}"
+    return None if run.solution.converged else "NOT CONVERGED"
+
+
+def summary(run: FlightRun, failure: str | None = None) -> dict:
+    """The JSON summary of the ``run`` command: results only, the same for identical runs."""
     solution = run.solution
     loads = solution.loads[0]
     damping = run.flight.spec.damping
     data = {
         "case": run.flight.spec.name,
-        "flight_case_file": str(run.flight.spec.source),
-        "blade_file": str(run.rotor_case.source),
+        "status": status(run, failure) or "converged",
+        "flight_case_file": _shown(run.flight.spec.source),
+        "blade_file": _shown(run.rotor_case.source),
         "formulation": FORMULATION_DESCRIPTIONS.get(solution.formulation, solution.formulation),
         "inputs_provenance": solution.provenance,
         "synthetic_inputs": solution.synthetic_inputs,
@@ -148,10 +210,11 @@ def summary(run: FlightRun) -> dict:
         "pitch_link_load_N": {"steady": float(loads.pitch_link_N.mean()), "peak_to_peak": float(np.ptp(loads.pitch_link_N)),
                               "harmonics": harmonics(loads.pitch_link_N, 10).as_rows_deg()},
         "stations": summary_stations(loads),
-        "wall_s": solution.wall_s,
-        "s_per_revolution": solution.wall_s / max(solution.revolutions, 1),
-        "newton_iterations_per_step": solution.newton_iterations_per_step,
+        "thrust_check": {"airload_thrust_N": run.thrust.thrust_N, "weight_N": run.thrust.weight_N,
+                         "ratio": run.thrust.ratio, "margin": run.thrust.margin, "enforced": run.thrust.enforced},
     }
+    if failure is not None:
+        data["failure"] = failure
     if solution.trim is not None:
         trim = solution.trim
         data["root_pitch_deg"] = _degrees(trim.achieved_rad)
@@ -160,17 +223,29 @@ def summary(run: FlightRun) -> dict:
     return data
 
 
-def write_run(run: FlightRun, out: Path, json_path: Path | None = None, failure: str | None = None) -> list[Path]:
-    """CSV tables, PNG figures and the JSON summary of one run (``failure``: why it stopped early)."""
+def run_info(run: FlightRun) -> dict:
+    """What differs between identical runs: wall time, iterations, where the files were."""
+    solution = run.solution
+    return {
+        "flight_case_file": str(run.flight.spec.source), "blade_file": str(run.rotor_case.source),
+        "wall_s": solution.wall_s, "s_per_revolution": solution.wall_s / max(solution.revolutions, 1),
+        "newton_iterations_per_step": solution.newton_iterations_per_step,
+    }
+
+
+def write_run(run: FlightRun, out: Path, failure: str | None = None) -> list[Path]:
+    """CSV tables, PNG figures, ``summary.json`` and ``run_info.json`` of one run into ``out``.
+
+    ``failure`` says why the run stopped early. Results that are not a converged solution say so
+    (PARTIAL or NOT CONVERGED) in every plot title, a comment line of every CSV and the summary.
+    """
     loads = run.solution.loads[0]
-    paths = write_blade_loads(loads, out, run.solution.provenance)
-    label = title(run) if failure is None else f"{title(run)} - PARTIAL (Newton failed)"
+    marker = status(run, failure)
+    paths = write_blade_loads(loads, out, run.solution.provenance, marker)
+    label = title(run) if marker is None else f"{title(run)} - {'PARTIAL' if failure else marker}"
     paths += write_blade_load_plots(loads, label, out)
-    data = summary(run)
-    if failure is not None:
-        data["failure"] = failure
-    target = json_path or out / "summary.json"
-    target.parent.mkdir(parents=True, exist_ok=True)
-    target.write_text(json.dumps(data, indent=2))
-    paths.append(target)
+    for name, data in (("summary.json", summary(run, failure)), ("run_info.json", run_info(run))):
+        path = out / name
+        path.write_text(json.dumps(data, indent=2) + "\n")
+        paths.append(path)
     return paths

@@ -23,7 +23,6 @@ from rotor_exudyn.inputs import (
     load_case,
     load_section_table,
 )
-from rotor_exudyn.inputs.case import FUTURE_TABLES
 
 DATA = Path(__file__).parent / "data"
 CSV_NAME = "props.csv"
@@ -219,9 +218,11 @@ def test_case_error_is_value_error_and_pickles():
     assert str(pickle.loads(pickle.dumps(error))) == str(error)
 
 
-def test_future_tables_are_accepted(tmp_path):
-    extra = "".join(f"[{name}]\nanything = 1\n" for name in FUTURE_TABLES)
-    assert load_case(write_case(tmp_path, extra=extra)).rotor.blades == 4
+@pytest.mark.parametrize("name", ["controls", "damping", "flight", "rotors"])
+def test_unknown_top_level_tables_are_errors(tmp_path, name):
+    # The damping and the controls belong to the flight case: in the blade file they are typos.
+    with pytest.raises(CaseError, match=contains_all(TOML_NAME, f"[{name}]", "unknown top-level table")):
+        load_case(write_case(tmp_path, extra=f"[{name}]\nanything = 1\n"))
 
 
 def test_hingeless_accepts_nonzero_unused_hinge_offset(tmp_path):
@@ -229,8 +230,8 @@ def test_hingeless_accepts_nonzero_unused_hinge_offset(tmp_path):
     assert case.rotor.hinge_offset_m == 0.4
 
 
-def test_last_station_within_round_off_of_radius_is_accepted(tmp_path):
-    radius = 6.0 * (1.0 - 0.5e-9)
+def test_last_station_within_a_tenth_of_a_per_cent_of_radius_is_accepted(tmp_path):
+    radius = 6.0 * (1.0 - 0.9e-3)
     assert load_case(write_case(tmp_path, rotor={"radius_m": radius})).rotor.radius_m == radius
 
 
@@ -361,8 +362,8 @@ def test_case_toml_syntax_error(tmp_path):
 @pytest.mark.parametrize("name", ["rotor", "blade"])
 def test_case_missing_table(tmp_path, name):
     path = write_case(tmp_path)
-    text = path.read_text().replace(f"[{name}]", "[damping]")  # keys move to an ignored table
-    path.write_text(text)
+    other = {"rotor": ("blade", VALID_BLADE), "blade": ("rotor", VALID_ROTOR)}[name]
+    path.write_text(toml_table(other[0], other[1], None))   # only the other table
     with pytest.raises(CaseError, match=contains_all(TOML_NAME, f"[{name}]", "missing")):
         load_case(path)
 
@@ -396,10 +397,10 @@ def test_case_unknown_key_lists_allowed(tmp_path, table_name, key, hint):
 
 
 def test_case_unknown_top_level_table(tmp_path):
-    path = write_case(tmp_path, extra="[dampng]\nlag = 1.0\n")
+    path = write_case(tmp_path, extra="[rooot]\nlag = 1.0\n")
     with pytest.raises(CaseError, match=contains_all(
-            TOML_NAME, "[dampng]", "unknown top-level table", "did you mean 'damping'",
-            "allowed are", "flight", "(got 'dampng')")):
+            TOML_NAME, "[rooot]", "unknown top-level table", "did you mean 'root'",
+            "allowed are", "tip", "(got 'rooot')")):
         load_case(path)
 
 
@@ -490,12 +491,25 @@ def test_case_hinge_outboard_of_beam_root(tmp_path):
         load_case(write_case(tmp_path, rotor={"hinge_offset_m": 0.6}))
 
 
-def test_case_last_station_beyond_radius(tmp_path):
-    radius = 6.0 * (1.0 - 2e-9)
+@pytest.mark.parametrize("radius, where", [(6.0 * (1.0 - 2e-3), "beyond"), (6.0 * (1.0 + 2e-3), "short of")])
+def test_case_last_station_must_be_the_tip(tmp_path, radius, where):
     with pytest.raises(CaseError, match=contains_all(
-            TOML_NAME, "rotor.radius_m", "beyond the rotor radius", "6.0", CSV_NAME,
+            TOML_NAME, "rotor.radius_m", f"{where} the rotor radius", "6.0", CSV_NAME, "must reach the tip",
             f"(got {radius!r})")):
         load_case(write_case(tmp_path, rotor={"radius_m": radius}))
+
+
+@pytest.mark.parametrize("rows, column, problem", [
+    # A mass per length 10^6 times the table's median: a unit slip (g/m for kg/m).
+    (("0.0,10,2e5,4e6,1e5,1e8", "3.0,1e7,2e5,4e6,1e5,1e8", "6.0,10,2e5,4e6,1e5,1e8"), "mass_kg_per_m", "implausibly large"),
+    # A GJ 50000 times the others': below the ceiling, caught against the median.
+    (("0.0,10,2e5,4e6,1e5,1e8", "3.0,10,2e5,4e6,5e9,1e8", "6.0,10,2e5,4e6,1e5,1e8"), "GJ_Nm2", "times the column's median"),
+    # EI = 1e300 everywhere: no median test can see it, the ceiling does.
+    (("0.0,10,1e300,4e6,1e5,1e8", "6.0,10,1e300,4e6,1e5,1e8"), "EI_flap_Nm2", "implausibly large"),
+])
+def test_implausible_property_values_name_the_row(tmp_path, rows, column, problem):
+    with pytest.raises(CaseError, match=contains_all(CSV_NAME, f"column '{column}'", problem)):
+        load_case(write_case(tmp_path, csv_rows=rows))
 
 
 def test_case_properties_file_missing(tmp_path):

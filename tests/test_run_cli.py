@@ -4,14 +4,22 @@ import json
 from rotor_exudyn.cli import main
 
 
-def test_run_writes_summary_tables_and_plots(tmp_path, capsys):
+def test_run_writes_summary_tables_and_plots(tmp_path, capsys, monkeypatch):
+    from rotor_exudyn import run as run_module
+
+    titles = []
+    real_plots = run_module.write_blade_load_plots
+    monkeypatch.setattr(run_module, "write_blade_load_plots", lambda loads, title, folder: titles.append(title) or real_plots(loads, title, folder))
     out = tmp_path / "run"
-    # Three revolutions cannot reach periodicity: the exit code says so (1) and results are still written.
+    # Three revolutions cannot reach periodicity: the exit code says so (4) and results are still
+    # written, marked NOT CONVERGED in the summary, every CSV and every plot title.
     status = main(["run", "--out", str(out), "--max-revolutions", "3"])
-    assert status == 1
+    assert status == 4
     summary = json.loads((out / "summary.json").read_text())
-    for key in ("case", "converged", "revolutions", "root_pitch_deg", "pitch_link_load_N", "stations", "wall_s"):
+    for key in ("case", "converged", "revolutions", "root_pitch_deg", "pitch_link_load_N", "stations", "estimated_error"):
         assert key in summary
+    assert summary["status"] == "NOT CONVERGED"
+    assert "wall_s" in json.loads((out / "run_info.json").read_text())
     assert summary["converged"] is False and summary["revolutions"] == 3
     assert set(summary["root_pitch_deg"]) == {"theta_0", "theta_1c", "theta_1s"}
     harmonics = summary["pitch_link_load_N"]["harmonics"]
@@ -23,7 +31,11 @@ def test_run_writes_summary_tables_and_plots(tmp_path, capsys):
     assert "SYNTHETIC" in capsys.readouterr().out
     header = (out / "waveforms.csv").read_text().splitlines()
     assert header[0].startswith("# provenance of the inputs:") and "synthetic" in header[0]
-    assert header[2].startswith("psi_deg,root_flap_deg,root_lag_deg,root_pitch_deg,pitch_link_N,flap_moment_11.3R_Nm")
+    assert header[1] == "# NOT CONVERGED"
+    assert header[3].startswith("psi_deg,root_flap_deg,root_lag_deg,root_pitch_deg,pitch_link_N,flap_moment_11.3R_Nm")
+    for name in ("steady.csv", "harmonics.csv"):
+        assert "# NOT CONVERGED" in (out / name).read_text().splitlines()[:3]
+    assert titles and all("NOT CONVERGED" in title and "SYNTHETIC" in title for title in titles)
 
 
 def test_run_writes_partial_results_when_newton_fails(tmp_path, monkeypatch, capsys):
@@ -45,6 +57,7 @@ def test_run_writes_partial_results_when_newton_fails(tmp_path, monkeypatch, cap
     assert summary["revolutions"] == 2 and summary["converged"] is False
     assert (out / "waveforms.csv").exists()
     assert "last complete revolution (2)" in capsys.readouterr().err
+    assert summary["status"].startswith("PARTIAL")
 
 
 def test_run_uses_the_damping_of_the_flight_case_it_is_given(tmp_path):
@@ -59,7 +72,7 @@ def test_run_uses_the_damping_of_the_flight_case_it_is_given(tmp_path):
     case = case_dir / "case.toml"
     case.write_text(case.read_text().replace("flap_ratio = 0.04", "flap_ratio = 0.02"))
     out = tmp_path / "run"
-    assert main(["run", str(case), "--out", str(out), "--max-revolutions", "2"]) == 1
+    assert main(["run", str(case), "--out", str(out), "--max-revolutions", "2"]) == 4
     summary = json.loads((out / "summary.json").read_text())
     assert summary["damping"]["flap_ratio"] == 0.02 and summary["damping"]["lag_ratio"] == 0.05
-    assert summary["flight_case_file"] == str(case.resolve())
+    assert json.loads((out / "run_info.json").read_text())["flight_case_file"] == str(case.resolve())

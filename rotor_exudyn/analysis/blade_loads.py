@@ -77,11 +77,12 @@ class BladeLoads:
         return ["angle"] * 3 + ["pitch_link"] + ["flap"] * k + ["chord"] * k + ["torsion"] * k
 
 
-def write_blade_loads(loads: BladeLoads, out_dir: Path, provenance: str) -> list[Path]:
-    """The three CSV files; the first comment line of each states the inputs' provenance."""
+def write_blade_loads(loads: BladeLoads, out_dir: Path, provenance: str, status: str | None = None) -> list[Path]:
+    """The three CSV files; the first comment line of each states the inputs' provenance, and a
+    second one ``status`` (e.g. "NOT CONVERGED") when the results are not a converged solution."""
     out_dir.mkdir(parents=True, exist_ok=True)
     columns = loads.columns()
-    header = f"# provenance of the inputs: {provenance}\n"
+    header = f"# provenance of the inputs: {provenance}\n" + (f"# {status}\n" if status else "")
     waveforms = out_dir / "waveforms.csv"
     with waveforms.open("w", newline="") as stream:
         stream.write(header + "# steady (0/rev) value removed; steady values in steady.csv\n")

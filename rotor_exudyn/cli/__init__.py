@@ -8,8 +8,10 @@ from __future__ import annotations
 
 import argparse
 import sys
+from importlib.metadata import version
 
 from rotor_exudyn.cli import airloads, fem, run, swashplate, validate
+from rotor_exudyn.cli.common import EXIT_INPUT, EXIT_INTERRUPTED, UsageError
 from rotor_exudyn.inputs import CaseError
 
 COMMAND_GROUPS = (validate, run, swashplate, airloads, fem)
@@ -17,6 +19,7 @@ COMMAND_GROUPS = (validate, run, swashplate, airloads, fem)
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="rotor-exudyn", description="Rotor structural loads from measured airloads (Exudyn multibody).")
+    parser.add_argument("--version", action="version", version=f"%(prog)s {version('rotor_exudyn')}")
     commands = parser.add_subparsers(dest="command", required=True)
     for group in COMMAND_GROUPS:
         group.add_cli(commands)
@@ -29,7 +32,13 @@ def main(argv=None) -> int:
         return args.handler(args)
     except CaseError as error:
         print(f"rotor-exudyn: input error: {error}", file=sys.stderr)
-        return 2
+        return EXIT_INPUT
+    except UsageError as error:
+        print(f"rotor-exudyn: error: {error}", file=sys.stderr)
+        return EXIT_INPUT
+    except KeyboardInterrupt:
+        print("rotor-exudyn: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

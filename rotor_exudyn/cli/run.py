@@ -2,14 +2,21 @@
 
 The files given are the files used: the blade file for the structure, the flight case for the
 airloads, the damper force, the root pitch targets and the damping (its ``[damping]`` table).
+Exit codes: 0 converged, 2 input error, 3 solver failure, 4 not converged, 130 interrupted
+(``rotor_exudyn.cli.common``).
 """
 from __future__ import annotations
 
+import json
 import sys
 from pathlib import Path
 
+from rotor_exudyn.cli.common import (
+    EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK, EXIT_SOLVER, atomic_folder, check_output_dir, check_output_file,
+    positive_float, positive_int, write_text_atomic,
+)
 from rotor_exudyn.flight import FlightSettings
-from rotor_exudyn.run import FORMULATIONS, FlightRunError, run_flight, summary, write_run
+from rotor_exudyn.run import FORMULATIONS, FlightRun, FlightRunError, FlightRunInterrupted, run_flight, summary, write_run
 
 DATA = Path(__file__).resolve().parent.parent.parent / "data" / "uh60a"
 DEFAULT_CASE = DATA / "c8534" / "case.toml"
@@ -17,41 +24,55 @@ DEFAULT_BLADE = DATA / "blade.toml"
 
 
 def add_cli(commands) -> None:
+    defaults = FlightSettings()
     run = commands.add_parser("run", help="structural loads of a flight case (default: UH-60A counter 8534 on the multibody blade)")
     run.add_argument("case", nargs="?", type=Path, default=DEFAULT_CASE, help="flight case TOML [data/uh60a/c8534/case.toml]")
     run.add_argument("--blade", type=Path, default=DEFAULT_BLADE, help="rotor/blade case TOML [data/uh60a/blade.toml]")
     run.add_argument("--formulation", choices=FORMULATIONS, default="multibody", help="structural formulation [multibody]")
-    run.add_argument("--out", type=Path, default=Path("results/uh60a_c8534"), help="output folder [results/uh60a_c8534]")
-    run.add_argument("--json", type=Path, help="JSON summary [OUT/summary.json]")
-    run.add_argument("--max-revolutions", type=int, default=FlightSettings().max_revolutions,
-                     help=f"revolution cap [{FlightSettings().max_revolutions}]")
-    run.add_argument("--tolerance", type=float, default=FlightSettings().periodic_tolerance,
-                     help=f"periodicity tolerance [{FlightSettings().periodic_tolerance:g}]")
+    run.add_argument("--out", type=Path, default=Path("results/uh60a_c8534"), help="output folder, replaced whole [results/uh60a_c8534]")
+    run.add_argument("--json", type=Path, help="also write the JSON summary here [OUT/summary.json only]")
+    run.add_argument("--max-revolutions", type=positive_int, default=defaults.max_revolutions,
+                     help=f"revolution cap, >= 1 [{defaults.max_revolutions}]")
+    run.add_argument("--tolerance", type=positive_float, default=defaults.periodic_tolerance,
+                     help=f"periodicity tolerance, > 0 [{defaults.periodic_tolerance:g}]")
+    run.add_argument("--allow-thrust-mismatch", action="store_true",
+                     help="accept airloads whose thrust differs from the flight's weight by more than 30 %% (recorded in summary.json)")
     run.set_defaults(handler=_run)
 
 
 def _run(args) -> int:
+    check_output_dir(args.out)
+    if args.json is not None:
+        check_output_file(args.json, "--json")
     settings = FlightSettings(max_revolutions=args.max_revolutions, periodic_tolerance=args.tolerance)
     try:
-        run = run_flight(args.blade, args.case, args.formulation, settings)
+        run = run_flight(args.blade, args.case, args.formulation, settings, check_thrust_weight=not args.allow_thrust_mismatch)
     except FlightRunError as error:
         print(f"rotor-exudyn: {error}", file=sys.stderr)
         if error.partial is not None:
-            for path in write_run(error.partial, args.out, args.json, failure=str(error)):
-                print(f"wrote {path}")
-            print(f"rotor-exudyn: the files hold the last complete revolution ({error.partial.solution.revolutions}) before the failure",
-                  file=sys.stderr)
-        return 3
-    for path in write_run(run, args.out, args.json):
-        print(f"wrote {path}")
+            _write(error.partial, args, failure=str(error))
+            print(f"rotor-exudyn: {args.out} holds the last complete revolution ({error.partial.solution.revolutions}), "
+                  "marked PARTIAL", file=sys.stderr)
+        return EXIT_INTERRUPTED if isinstance(error, FlightRunInterrupted) else EXIT_SOLVER
+    _write(run, args)
     solution = run.solution
     theta = [f"{v:.3f}" for v in summary(run)["root_pitch_deg"].values()]
     print(
-        f"{'converged' if solution.converged else 'NOT converged'} after {solution.revolutions} revolutions "
+        f"{'converged' if solution.converged else 'NOT CONVERGED'} after {solution.revolutions} revolutions "
         f"(periodic change {solution.last_change:.2e}, estimated remaining error {solution.estimated_error:.2e}); "
         f"root pitch theta_0, theta_1c, theta_1s = {', '.join(theta)} deg; "
         f"{solution.wall_s:.1f} s ({solution.wall_s / solution.revolutions:.3f} s/rev)"
     )
     if solution.synthetic_inputs:
         print("note: the inputs are SYNTHETIC stand-ins, not flight data (see their provenance lines)")
-    return 0 if solution.converged else 1
+    return EXIT_OK if solution.converged else EXIT_NOT_CONVERGED
+
+
+def _write(run: FlightRun, args, failure: str | None = None) -> None:
+    with atomic_folder(args.out) as staging:
+        names = [path.name for path in write_run(run, staging, failure)]
+    for name in names:
+        print(f"wrote {args.out / name}")
+    if args.json is not None and args.json.resolve() != (args.out / "summary.json").resolve():
+        write_text_atomic(args.json, json.dumps(summary(run, failure), indent=2) + "\n")
+        print(f"wrote {args.json}")

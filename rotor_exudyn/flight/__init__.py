@@ -19,13 +19,15 @@ pipeline
 """
 from rotor_exudyn.flight.pipeline import FlightInputsInfo, Formulation, solve_flight
 from rotor_exudyn.flight.section_loads import ConstantAirloads, FlightAirloads, SectionAirloads, damper_force, flight_airloads
-from rotor_exudyn.flight.solution import FlightSettings, FlightSolution, FlightSolutionError, FormulationFailure, TrimResult
+from rotor_exudyn.flight.solution import (
+    FlightInterrupted, FlightSettings, FlightSolution, FlightSolutionError, FormulationFailure, TrimResult,
+)
 from rotor_exudyn.flight.stations import DEFAULT_STATIONS_R_OVER_R
 from rotor_exudyn.flight.trim import TrimTarget
 
 __all__ = [
     "FlightInputsInfo", "Formulation", "solve_flight",
     "ConstantAirloads", "FlightAirloads", "SectionAirloads", "damper_force", "flight_airloads",
-    "FlightSettings", "FlightSolution", "FlightSolutionError", "FormulationFailure", "TrimResult",
+    "FlightInterrupted", "FlightSettings", "FlightSolution", "FlightSolutionError", "FormulationFailure", "TrimResult",
     "DEFAULT_STATIONS_R_OVER_R", "TrimTarget",
 ]

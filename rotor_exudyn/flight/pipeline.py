@@ -27,7 +27,9 @@ import numpy as np
 
 from rotor_exudyn.analysis.blade_loads import BladeLoads
 from rotor_exudyn.flight.periodicity import PeriodicityMonitor
-from rotor_exudyn.flight.solution import FlightSettings, FlightSolution, FlightSolutionError, FormulationFailure, TrimResult
+from rotor_exudyn.flight.solution import (
+    FlightInterrupted, FlightSettings, FlightSolution, FlightSolutionError, FormulationFailure, TrimResult,
+)
 from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics, trim_step
 
 # Live progress lines on a terminal: one every this many degrees of azimuth.
@@ -111,6 +113,11 @@ def solve_flight(formulation: Formulation, target: TrimTarget | None, settings: 
             loads = formulation.advance_revolution(controls, settling, on_azimuth)
         except FormulationFailure as failure:
             raise FlightSolutionError(f"{failure}; last good revolution {revolution}", solution() if last is not None else None) from failure
+        except KeyboardInterrupt:
+            if settings.progress:
+                print(file=sys.stderr)
+            raise FlightInterrupted(f"interrupted in revolution {next_revolution}; last complete revolution {revolution}",
+                                    solution() if last is not None else None) from None
         revolution, last = next_revolution, loads
         settling = _advance_schedule(schedule, revolution, trimmed, settling, settings, monitor)
         change = monitor.update(loads[0])

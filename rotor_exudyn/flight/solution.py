@@ -112,3 +112,7 @@ class FlightSolutionError(RuntimeError):
     def __init__(self, message: str, partial: FlightSolution | None):
         super().__init__(message)
         self.partial = partial
+
+
+class FlightInterrupted(FlightSolutionError):
+    """The user interrupted the march (Ctrl-C); ``partial`` holds the last complete revolution."""

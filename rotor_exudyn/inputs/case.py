@@ -2,8 +2,8 @@
 
 A case file has a ``[rotor]`` table (hub and operating data) and a ``[blade]`` table (the
 sectional-property CSV and the beam discretisation); the format and every validation rule are
-documented in ``docs/input_files.md``. Each table is parsed by its own small function so that
-later tables (those in :data:`FUTURE_TABLES`) can be added without touching the others.
+documented in ``docs/input_files.md``. Each table is parsed by its own small function; any
+other top-level table or key is an error.
 
 Values are SI inside; the only conversion at this edge is ``precone_deg`` -> ``precone_rad``.
 """
@@ -20,9 +20,6 @@ from rotor_exudyn.inputs.toml_table import TomlTable, read_toml
 
 ROOT_TYPES = ("hingeless", "articulated")
 KNOWN_TABLES = ("rotor", "blade", "root", "tip")
-# Top-level tables reserved for later issues: accepted and ignored for now, so that case files
-# written ahead of the code still load. Any other top-level name is an error (typo protection).
-FUTURE_TABLES = ("controls", "damping", "flight")
 ROOT_KEYS = (
     "flap_spring_Nm_per_rad", "flap_damper_Nms_per_rad", "lag_spring_Nm_per_rad",
     "lag_damper_Nms_per_rad", "pitch_bearing_spring_Nm_per_rad", "pitch_bearing_damper_Nms_per_rad",
@@ -34,7 +31,7 @@ ROTOR_KEYS = ("name", "blades", "radius_m", "omega_rad_s", "root", "hinge_offset
               "precone_deg")
 BLADE_KEYS = ("properties", "elements")
 PRECONE_LIMIT_DEG = 30.0   # |precone| must be strictly below this
-TIP_RADIUS_RTOL = 1e-9     # last station may exceed radius_m by this fraction (round-off)
+TIP_RADIUS_RTOL = 1e-3     # the last station must be the tip, radius_m, within this fraction
 
 
 @dataclass(frozen=True)
@@ -192,7 +189,7 @@ def load_case(path: str | Path) -> RotorCase:
 
 
 def _check_top_level(source: Path, document: dict) -> None:
-    allowed = KNOWN_TABLES + FUTURE_TABLES
+    allowed = KNOWN_TABLES
     for name, value in document.items():
         if name not in allowed:
             is_table = isinstance(value, dict)
@@ -336,7 +333,8 @@ def _check_blade_fits_rotor(source: Path, rotor: RotorSpec, blade: BladeSpec) ->
                         f"hinge outside the blade: must be at or inboard of the beam root, the "
                         f"first station r_m = {r_root!r} m of {sections.source}",
                         rotor.hinge_offset_m)
-    if r_tip - rotor.radius_m > TIP_RADIUS_RTOL * rotor.radius_m:
+    if abs(r_tip - rotor.radius_m) > TIP_RADIUS_RTOL * rotor.radius_m:
+        where = "beyond" if r_tip > rotor.radius_m else "short of"
         raise CaseError(source, "rotor.radius_m",
-                        f"last station r_m = {r_tip!r} m of {sections.source} lies beyond the "
-                        f"rotor radius", rotor.radius_m)
+                        f"the last station r_m = {r_tip!r} m of {sections.source} lies {where} the rotor "
+                        f"radius: the table must reach the tip (within {TIP_RADIUS_RTOL:.1%})", rotor.radius_m)

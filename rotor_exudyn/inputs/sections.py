@@ -36,6 +36,14 @@ OPTIONAL_COLUMNS = tuple(OPTIONAL_DEFAULTS) + ("I_polar_kgm",)
 ALLOWED_COLUMNS = REQUIRED_COLUMNS + OPTIONAL_COLUMNS
 
 POSITIVE_COLUMNS = ("mass_kg_per_m", "EI_flap_Nm2", "EI_lag_Nm2", "GJ_Nm2", "EA_N")
+# Plausibility. A value this many times its column's median, or beyond the ceiling, is a unit or
+# exponent slip, not a blade: the UH-60A table's largest value is 311 times its median (the polar
+# inertia of the lumped root hardware; 115 for the mass), and no beam this code is meant for (a
+# 20 t blade of a metre's depth) comes near the ceilings. Small values are left alone: a 2 mm
+# hinge gap legitimately carries 1e-4 of the median mass.
+PLAUSIBLE_MEDIAN_RATIO = 1e4
+PLAUSIBLE_CEILING = {"mass_kg_per_m": 1e5, "EI_flap_Nm2": 1e13, "EI_lag_Nm2": 1e13, "GJ_Nm2": 1e13, "EA_N": 1e15,
+                     "I_flap_kgm": 1e5, "I_lag_kgm": 1e5, "I_polar_kgm": 1e5}
 INERTIA_COLUMNS = ("I_flap_kgm", "I_lag_kgm", "I_polar_kgm")
 MIN_STATIONS = 2
 
@@ -345,6 +353,21 @@ def _check_column_values(source: Path, rows: list[Row], columns: dict[str, np.nd
         _check_sign(source, rows, columns, name, columns[name] <= 0.0, "must be positive")
     for name in INERTIA_COLUMNS:
         _check_sign(source, rows, columns, name, columns[name] < 0.0, "must not be negative")
+    for name in POSITIVE_COLUMNS + INERTIA_COLUMNS:
+        _check_plausible(source, rows, columns, name)
+
+
+def _check_plausible(source: Path, rows: list[Row], columns: dict[str, np.ndarray], name: str) -> None:
+    values = columns[name]
+    ceiling = PLAUSIBLE_CEILING[name]
+    _check_sign(source, rows, columns, name, values > ceiling, f"implausibly large (above {ceiling:g}): a unit or exponent slip?")
+    nonzero = values[values > 0.0]
+    if nonzero.size:
+        median = float(np.median(nonzero))
+        ratio = np.where(values > 0.0, values / median, 1.0)
+        _check_sign(source, rows, columns, name, ratio > PLAUSIBLE_MEDIAN_RATIO,
+                    f"implausible: more than {PLAUSIBLE_MEDIAN_RATIO:g} times the column's median {median:g} "
+                    "(a unit or exponent slip?)")
 
 
 def _check_sign(source: Path, rows: list[Row], columns: dict[str, np.ndarray], name: str,

@@ -97,6 +97,8 @@ class MultibodyFormulation:
         except (exu.SolverError, RuntimeError) as failure:   # Exudyn raises or returns False on Newton failure
             success, error = False, f": {failure}"
         if not success:
+            if not error:
+                error = f": {self._solver.GetErrorString().strip()}"
             t_fail = float(self._solver.it.currentTime)
             raise FormulationFailure(
                 f"Newton failed at t = {t_fail:.5f} s, azimuth {np.degrees(t_fail / self.period_s * 2.0 * np.pi) % 360.0:.1f} deg "
