@@ -1,12 +1,12 @@
 # Two entry points, both self-installing into .venv:
 #   make run   installs the project and runs the main job (UH-60A counter 8534, multibody blade)
-#   make test  installs the project with its test extra and runs the fast test suite
+#   make test  installs the project with its test extra and runs the test suite
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 OUT    ?= results
 
-.PHONY: run test test-slow validate install clean
+.PHONY: run test validate install clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -19,13 +19,10 @@ $(VENV)/.installed: pyproject.toml | $(BIN)/python
 install: $(VENV)/.installed
 
 run: install
-	$(BIN)/rotor-exudyn run --out $(OUT)/uh60a_c8534 --json $(OUT)/uh60a_c8534/summary.json
+	$(BIN)/rotor-exudyn run --out $(OUT)/uh60a_c8534
 
 test: install
 	$(BIN)/python -m pytest -q
-
-test-slow: install
-	$(BIN)/python -m pytest -q -m slow
 
 clean:
 	rm -rf $(VENV) $(OUT) build *.egg-info

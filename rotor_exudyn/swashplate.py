@@ -839,16 +839,19 @@ def load_pitch_link_loads(path: str | Path) -> PitchLinkLoadTable:
     if not source.is_file():
         raise CaseError(source, "", "pitch-link load file not found")
     provenance, rows = None, []
-    with source.open(newline="") as stream:
-        for line_number, line in enumerate(stream, start=1):
-            text = line.strip()
-            if text.startswith("#"):
-                body = text.lstrip("#").strip()
-                if body.lower().startswith("provenance:") and provenance is None:
-                    provenance = body.split(":", 1)[1].strip()
-                continue
-            if text:
-                rows.append((line_number, next(csv.reader([text]))))
+    try:
+        lines = source.read_text().splitlines()
+    except (OSError, UnicodeDecodeError) as error:
+        raise CaseError(source, "", f"cannot read as a text CSV file: {error}") from None
+    for line_number, line in enumerate(lines, start=1):
+        text = line.strip()
+        if text.startswith("#"):
+            body = text.lstrip("#").strip()
+            if body.lower().startswith("provenance:") and provenance is None:
+                provenance = body.split(":", 1)[1].strip()
+            continue
+        if text:
+            rows.append((line_number, next(csv.reader([text]))))
     if not rows:
         raise CaseError(source, "", "no header row psi_deg,P_N")
     (header_line, header), data = rows[0], rows[1:]

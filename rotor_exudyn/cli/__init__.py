@@ -43,3 +43,41 @@ def main(argv=None) -> int:
 
 if __name__ == "__main__":
     raise SystemExit(main())
+
+
+def synopsis_lines(parser: argparse.ArgumentParser | None = None) -> list[str]:
+    """One synopsis line per command, as the README lists them (optional arguments in brackets)."""
+    parser = parser or build_parser()
+    lines = []
+    for name, sub in _subcommands(parser):
+        nested = _subcommands(sub)
+        for full, leaf in ([(f"{name} {n}", p) for n, p in nested] or [(name, sub)]):
+            lines.append(" ".join(["rotor-exudyn", full] + [_usage(action) for action in _arguments(leaf)]))
+    return lines
+
+
+def _subcommands(parser):
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return list(action.choices.items())
+    return []
+
+
+def _arguments(parser):
+    return [a for a in parser._actions if not isinstance(a, (argparse._HelpAction, argparse._SubParsersAction, argparse._VersionAction))]
+
+
+def _usage(action) -> str:
+    if not action.option_strings:
+        text = action.metavar or action.dest.upper()
+        if action.choices:
+            text = "{" + ",".join(map(str, action.choices)) + "}"
+        return f"[{text}]" if action.nargs == "?" else text
+    flag = action.option_strings[-1]
+    if action.nargs == 0:
+        text = flag
+    elif action.choices:
+        text = f"{flag} {{{','.join(map(str, action.choices))}}}"
+    else:
+        text = f"{flag} {action.metavar or action.dest.upper()}"
+    return text if action.required else f"[{text}]"

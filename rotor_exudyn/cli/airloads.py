@@ -26,6 +26,7 @@ from rotor_exudyn.airloads import (
     load_flight_case,
     load_flight_case_spec,
 )
+from rotor_exudyn.cli.common import UsageError, atomic_folder, bounded_int, check_output_dir, check_output_file, write_text_atomic
 from rotor_exudyn.conventions import DEG
 from rotor_exudyn.airloads.synthetic import generate, load_synthetic_spec, write_synthetic
 
@@ -35,22 +36,31 @@ def add_cli(commands) -> None:
     check = commands.add_parser("airloads", help="check a flight case's airload and damper files "
                                 "and print their integrated rotor quantities")
     check.add_argument("case", type=Path, help="flight-case TOML file")
-    check.add_argument("--json", type=Path, help="write the integrated quantities to this file")
-    check.add_argument("--plots", type=Path, help="folder for airload and damper plots")
-    check.add_argument("--harmonics", type=int, help="Fourier harmonics kept in azimuth "
-                       "[all the grid resolves]")
+    check.add_argument("--json", metavar="PATH", type=Path, help="write the integrated quantities to this file")
+    check.add_argument("--plots", metavar="DIR", type=Path, help="folder for airload and damper plots")
+    check.add_argument("--harmonics", metavar="N", type=bounded_int(0, 180), help="Fourier harmonics kept in azimuth, "
+                       "at most what the grid resolves [all the grid resolves]")
     check.set_defaults(handler=_airloads)
 
     synth = commands.add_parser("synth-airloads", help="write SYNTHETIC airload and damper files "
                                 "for a flight case (blade-element model, not flight data)")
     synth.add_argument("case", type=Path, help="flight-case TOML file with a [synthetic] table")
-    synth.add_argument("--out-dir", type=Path, help="folder for the files [next to the case, "
-                       "overwriting the referenced files]")
+    synth.add_argument("--out-dir", metavar="DIR", type=Path, help="folder for the files [the files the case references, "
+                       "only with --overwrite]")
+    synth.add_argument("--overwrite", action="store_true", help="replace the airload and damper files the case references")
     synth.set_defaults(handler=_synth_airloads)
 
 
 def _airloads(args) -> int:
+    if args.json is not None:
+        check_output_file(args.json, "--json")
+    if args.plots is not None:
+        check_output_dir(args.plots, "--plots")
     case = load_flight_case(args.case)
+    resolved = (case.airloads.psi_rad.size - 1) // 2
+    if args.harmonics is not None and args.harmonics > resolved:
+        raise UsageError(f"--harmonics {args.harmonics}: the {case.airloads.psi_rad.size} azimuths of "
+                         f"{case.airloads.source} resolve at most {resolved}")
     field = AirloadField.from_grid(case.airloads, case.spec.rotor, case.spec.moment_axis,
                                    args.harmonics)
     integrals = integrate_rotor(field, case.spec)
@@ -58,19 +68,25 @@ def _airloads(args) -> int:
                              case.damper.provenance.text)
     _print_summary(case.spec, summary)
     if args.json:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps(summary, indent=2) + "\n")
+        write_text_atomic(args.json, json.dumps(summary, indent=2) + "\n")
         print(f"wrote {args.json}")
     if args.plots:
         # Imported here so that commands without plots do not pay for matplotlib.
         from rotor_exudyn.plots import write_flight_case_plots
 
-        for path in write_flight_case_plots(case, field, args.plots):
-            print(f"wrote {path}")
+        with atomic_folder(args.plots) as staging:
+            names = [path.name for path in write_flight_case_plots(case, field, staging)]
+        for name in names:
+            print(f"wrote {args.plots / name}")
     return 0
 
 
 def _synth_airloads(args) -> int:
+    if args.out_dir is None and not args.overwrite:
+        raise UsageError("synth-airloads writes over the airload and damper files the case references: give --overwrite, "
+                         "or --out-dir DIR for new files")
+    if args.out_dir is not None:
+        check_output_dir(args.out_dir, "--out-dir")
     spec = load_flight_case_spec(args.case)
     result = generate(spec, load_synthetic_spec(spec.source))
     airload_path, damper_path = write_synthetic(result, args.out_dir)

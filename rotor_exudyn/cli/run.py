@@ -27,13 +27,13 @@ def add_cli(commands) -> None:
     defaults = FlightSettings()
     run = commands.add_parser("run", help="structural loads of a flight case (default: UH-60A counter 8534 on the multibody blade)")
     run.add_argument("case", nargs="?", type=Path, default=DEFAULT_CASE, help="flight case TOML [data/uh60a/c8534/case.toml]")
-    run.add_argument("--blade", type=Path, default=DEFAULT_BLADE, help="rotor/blade case TOML [data/uh60a/blade.toml]")
+    run.add_argument("--blade", metavar="FILE", type=Path, default=DEFAULT_BLADE, help="rotor/blade case TOML [data/uh60a/blade.toml]")
     run.add_argument("--formulation", choices=FORMULATIONS, default="multibody", help="structural formulation [multibody]")
-    run.add_argument("--out", type=Path, default=Path("results/uh60a_c8534"), help="output folder, replaced whole [results/uh60a_c8534]")
-    run.add_argument("--json", type=Path, help="also write the JSON summary here [OUT/summary.json only]")
-    run.add_argument("--max-revolutions", type=positive_int, default=defaults.max_revolutions,
+    run.add_argument("--out", metavar="DIR", type=Path, default=Path("results/uh60a_c8534"), help="output folder, replaced whole [results/uh60a_c8534]")
+    run.add_argument("--json", metavar="PATH", type=Path, help="also write the JSON summary here [OUT/summary.json only]")
+    run.add_argument("--max-revolutions", metavar="N", type=positive_int, default=defaults.max_revolutions,
                      help=f"revolution cap, >= 1 [{defaults.max_revolutions}]")
-    run.add_argument("--tolerance", type=positive_float, default=defaults.periodic_tolerance,
+    run.add_argument("--tolerance", metavar="TOL", type=positive_float, default=defaults.periodic_tolerance,
                      help=f"periodicity tolerance, > 0 [{defaults.periodic_tolerance:g}]")
     run.add_argument("--allow-thrust-mismatch", action="store_true",
                      help="accept airloads whose thrust differs from the flight's weight by more than 30 %% (recorded in summary.json)")

@@ -12,9 +12,10 @@ from pathlib import Path
 
 import numpy as np
 
-from rotor_exudyn.conventions import DEG
+from rotor_exudyn.cli.common import check_output_file, write_text_atomic
+from rotor_exudyn.conventions import DEG, FT_LBF_PER_DEG
 from rotor_exudyn.swashplate import (
-    DEFAULT_PARAMETERS, FT_LBF_PER_DEG, PAPER_FREQUENCIES_PER_REV, ROTATION_TERMS, STATIC_CASES, build_dynamics,
+    DEFAULT_PARAMETERS, PAPER_FREQUENCIES_PER_REV, ROTATION_TERMS, STATIC_CASES, build_dynamics,
     load_parameters, load_pitch_link_loads, natural_frequencies_per_rev, solve_servo_loads, static_response,
 )
 
@@ -24,16 +25,18 @@ def add_cli(commands: argparse._SubParsersAction) -> None:
     parser = commands.add_parser("swashplate", help="swashplate-servo model: servo loads, frequencies, static stiffness")
     actions = parser.add_subparsers(dest="swashplate_command", required=True)
     common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("--parameters", type=Path, default=DEFAULT_PARAMETERS, help="swashplate TOML [data/uh60a/swashplate.toml]")
-    common.add_argument("--json", type=Path, required=True, help="write the results as JSON to this file")
+    common.add_argument("--parameters", metavar="FILE", type=Path, default=DEFAULT_PARAMETERS, help="swashplate TOML [data/uh60a/swashplate.toml]")
+    common.add_argument("--json", metavar="PATH", type=Path, required=True, help="write the results as JSON to this file")
     loads = actions.add_parser("servo-loads", parents=[common], help="servo loads under phase-shifted pitch-link loads")
-    loads.add_argument("--pitch-link-loads", type=Path, required=True, help="CSV psi_deg,P_N of blade 1 over one revolution")
-    loads.add_argument("--mass-kg", type=_mass_kg, required=True, help="swashplate mass [kg], >= 0 (0: pure force transfer)")
-    loads.add_argument("--rotation-terms", choices=ROTATION_TERMS, default="gyroscopic")
+    loads.add_argument("--pitch-link-loads", metavar="FILE", type=Path, required=True, help="CSV psi_deg,P_N of blade 1 over one revolution")
+    loads.add_argument("--mass-kg", metavar="KG", type=_mass_kg, required=True, help="swashplate mass [kg], >= 0 (0: pure force transfer)")
+    loads.add_argument("--rotation-terms", choices=ROTATION_TERMS, default="gyroscopic",
+                            help="swashplate rotation terms: derived gyroscopic, as printed in the paper, or none [gyroscopic]")
     loads.set_defaults(handler=_cli_servo_loads)
     frequencies = actions.add_parser("frequencies", parents=[common], help="swashplate natural frequencies")
-    frequencies.add_argument("--mass-kg", type=_positive_mass_kg, required=True, help="swashplate mass [kg], > 0")
-    frequencies.add_argument("--rotation-terms", choices=ROTATION_TERMS, default="gyroscopic")
+    frequencies.add_argument("--mass-kg", metavar="KG", type=_positive_mass_kg, required=True, help="swashplate mass [kg], > 0")
+    frequencies.add_argument("--rotation-terms", choices=ROTATION_TERMS, default="gyroscopic",
+                            help="swashplate rotation terms: derived gyroscopic, as printed in the paper, or none [gyroscopic]")
     frequencies.set_defaults(handler=_cli_frequencies)
     static = actions.add_parser("static", parents=[common], help="static blade stiffness vs azimuth (Fig. 19)")
     static.set_defaults(handler=_cli_static)
@@ -57,13 +60,13 @@ def _positive_mass_kg(text: str) -> float:
 
 
 def _write_json(path: Path, payload: dict) -> int:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(payload, indent=2))
+    write_text_atomic(path, json.dumps(payload, indent=2) + "\n")
     print(f"wrote {path}")
     return 0
 
 
 def _cli_servo_loads(args) -> int:
+    check_output_file(args.json, "--json")
     params = load_parameters(args.parameters)
     table = load_pitch_link_loads(args.pitch_link_loads)
     if table.provenance is None:
@@ -79,6 +82,7 @@ def _cli_servo_loads(args) -> int:
 
 
 def _cli_frequencies(args) -> int:
+    check_output_file(args.json, "--json")
     params = load_parameters(args.parameters)
     frequencies = natural_frequencies_per_rev(build_dynamics(params, args.mass_kg, args.rotation_terms))
     payload = {"mass_kg": args.mass_kg, "rotation_terms": args.rotation_terms, "omega_rad_s": params.omega_rad_s,
@@ -89,6 +93,7 @@ def _cli_frequencies(args) -> int:
 
 
 def _cli_static(args) -> int:
+    check_output_file(args.json, "--json")
     params = load_parameters(args.parameters)
     psi = np.arange(0.0, 360.0, 5.0) * DEG
     cases = {}

@@ -94,8 +94,11 @@ class MultibodyFormulation:
         try:
             success = self._solver.SolveSteps(mbs, self._simulation)
             error = ""
-        except (exu.SolverError, RuntimeError) as failure:   # Exudyn raises or returns False on Newton failure
-            success, error = False, f": {failure}"
+        except Exception as failure:   # Exudyn raises (its own types) or returns False on Newton failure
+            # Ctrl-C surfaces inside the pre-step user function, which Exudyn wraps in its ModelError.
+            if "KeyboardInterrupt" in str(failure):
+                raise KeyboardInterrupt from None
+            success, error = False, f": {' '.join(str(failure).split())}"
         if not success:
             if not error:
                 error = f": {self._solver.GetErrorString().strip()}"
