@@ -28,6 +28,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from rotor_exudyn.cli.common import atomic_folder
 from rotor_exudyn.flight import FlightSettings
 from rotor_exudyn.run import FlightRun, run_flight, write_run
 
@@ -48,8 +49,10 @@ def main(argv=None) -> int:
     parser.add_argument("--max-revolutions", type=int, default=FlightSettings().max_revolutions)
     args = parser.parse_args(argv)
     result = run(args.flight, FlightSettings(max_revolutions=args.max_revolutions))
-    for path in write_run(result, args.out):
-        print(f"wrote {path}")
+    with atomic_folder(args.out) as staging:
+        names = [path.name for path in write_run(result, staging)]
+    for name in names:
+        print(f"wrote {args.out / name}")
     return 0 if result.solution.converged else 1
 
 

@@ -56,7 +56,10 @@ def test_run_writes_partial_results_when_newton_fails(tmp_path, monkeypatch, cap
     assert "Newton failed" in summary["failure"] and "last good revolution 2" in summary["failure"]
     assert summary["revolutions"] == 2 and summary["converged"] is False
     assert (out / "waveforms.csv").exists()
-    assert "last complete revolution (2)" in capsys.readouterr().err
+    captured = capsys.readouterr()
+    assert "last complete revolution (2)" in captured.err
+    # Exudyn's own failure banner stays out of the user's way; its content is in the message.
+    assert "SOLVER FAILED" not in captured.out + captured.err and "showHints" not in captured.out + captured.err
     assert summary["status"].startswith("PARTIAL")
 
 
