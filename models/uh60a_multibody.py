@@ -28,7 +28,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from rotor_exudyn.cli.common import atomic_folder
+from rotor_exudyn.atomic import atomic_folder
 from rotor_exudyn.flight import FlightSettings
 from rotor_exudyn.run import FlightRun, run_flight, write_run
 

@@ -283,3 +283,47 @@ def write_blade_load_plots(loads, title: str, folder: Path) -> list[Path]:
         fig.savefig(folder / name, dpi=110)
         paths.append(folder / name)
     return paths
+
+
+# --- sweeps --------------------------------------------------------------------------------------
+
+SWEEP_OUTPUT_LABELS = {
+    "root_flap_1rev_deg": "1/rev root flap [deg]",
+    "pitch_link_pp_N": "pitch-link load, peak to peak [N]",
+    "pitch_link_4rev_N": "pitch-link load, 4/rev [N]",
+    "revolutions": "revolutions [-]",
+}
+
+
+def plot_sweep_output(result, output: str, axis_key: str, ax=None) -> Figure:
+    """One key output of a sweep against one numeric axis; runs that failed are left out and
+    runs that did not converge are drawn hollow."""
+    fig, ax = _figure_and_axes(ax, (6.0, 4.0))
+    column = f"param:{axis_key}"
+    for status, style in (("converged", dict(marker="o", linestyle="none")),
+                          ("not converged", dict(marker="o", linestyle="none", markerfacecolor="none"))):
+        points = sorted((row[column], row[output]) for row in result.rows if row["status"] == status and row[output] is not None)
+        if points:
+            ax.plot(*zip(*points), label=status, **style)
+    ax.set_xlabel(axis_key)
+    ax.set_ylabel(SWEEP_OUTPUT_LABELS.get(output, output))
+    synthetic = "SYNTHETIC inputs (not flight data) - " if any(row.get("synthetic_inputs") for row in result.rows) else ""
+    ax.set_title(f"{synthetic}{result.sweep.name}: {SWEEP_OUTPUT_LABELS.get(output, output)}", fontsize=9)
+    ax.legend(loc="best", fontsize=8)
+    ax.grid(True, alpha=0.3)
+    return fig
+
+
+def write_sweep_plots(result, folder: Path) -> list[Path]:
+    """``summary_<output>_vs_<axis>.png`` for every key output and numeric axis."""
+    from rotor_exudyn.sweep.runner import KEY_OUTPUTS
+
+    paths = []
+    for axis in result.sweep.axes:
+        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in axis.values):
+            continue
+        for output in KEY_OUTPUTS:
+            path = folder / f"summary_{output}_vs_{axis.key.replace('.', '_')}.png"
+            plot_sweep_output(result, output, axis.key).savefig(path, dpi=100)
+            paths.append(path)
+    return paths

@@ -9,7 +9,6 @@ import shutil
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -226,13 +225,15 @@ def test_ctrl_c_writes_the_last_complete_revolution_marked_partial(tmp_path, cap
 
 def test_a_killed_run_leaves_no_folder_that_looks_complete(tmp_path):
     out = tmp_path / "out"
-    command = [sys.executable, "-m", "rotor_exudyn.cli", "run", "--out", str(out), "--max-revolutions", "6"]
-    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    deadline = time.monotonic() + 120.0
-    # Kill it in the middle of the march: once its staging folder exists, well before the end.
-    while time.monotonic() < deadline and not any(p.name.startswith(".out.incomplete-") for p in tmp_path.iterdir()):
-        time.sleep(0.2)
-    time.sleep(1.0)
+    command = [sys.executable, "-c", "from rotor_exudyn.cli import main; raise SystemExit(main())",
+               "run", "--out", str(out), "--max-revolutions", "6"]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True, text=True)
+    # Kill it in the middle of the march: after its first revolution (a progress line), well before the end.
+    first_line = process.stdout.readline() if process.stdout else ""
+    assert "revolution   1" in first_line, first_line
     os.killpg(process.pid, signal.SIGKILL)
     process.wait()
+    assert process.returncode == -signal.SIGKILL
     assert not out.exists() or (out / "summary.json").exists() and (out / "run_info.json").exists()
+    # What it leaves is a hidden staging folder, never a folder that looks like results.
+    assert [p.name for p in tmp_path.iterdir() if not p.name.startswith(".out.incomplete-")] == []

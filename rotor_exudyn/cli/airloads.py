@@ -26,7 +26,8 @@ from rotor_exudyn.airloads import (
     load_flight_case,
     load_flight_case_spec,
 )
-from rotor_exudyn.cli.common import UsageError, atomic_folder, bounded_int, check_output_dir, check_output_file, write_text_atomic
+from rotor_exudyn.atomic import atomic_folder, write_text_atomic
+from rotor_exudyn.cli.common import UsageError, bounded_int, check_output_dir, check_output_file
 from rotor_exudyn.conventions import DEG
 from rotor_exudyn.airloads.synthetic import generate, load_synthetic_spec, write_synthetic
 

@@ -9,7 +9,8 @@ import json
 import sys
 from pathlib import Path
 
-from rotor_exudyn.cli.common import EXIT_SOLVER, atomic_folder, bounded_int, check_output_dir, check_output_file, write_text_atomic
+from rotor_exudyn.atomic import atomic_folder, write_text_atomic
+from rotor_exudyn.cli.common import EXIT_SOLVER, bounded_int, check_output_dir, check_output_file
 from rotor_exudyn.conventions import DEG
 from rotor_exudyn.fem.fanplot import fan_plot, load_reference_fan_plot, plot_fan, write_fan_csv
 from rotor_exudyn.fem.model import build_model

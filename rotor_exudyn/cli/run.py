@@ -11,9 +11,9 @@ import json
 import sys
 from pathlib import Path
 
+from rotor_exudyn.atomic import atomic_folder, write_text_atomic
 from rotor_exudyn.cli.common import (
-    EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK, EXIT_SOLVER, atomic_folder, check_output_dir, check_output_file,
-    positive_float, positive_int, write_text_atomic,
+    EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK, EXIT_SOLVER, check_output_dir, check_output_file, positive_float, positive_int,
 )
 from rotor_exudyn.flight import FlightSettings
 from rotor_exudyn.run import FORMULATIONS, FlightRun, FlightRunError, FlightRunInterrupted, run_flight, summary, write_run

@@ -12,7 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from rotor_exudyn.cli.common import check_output_file, write_text_atomic
+from rotor_exudyn.atomic import write_text_atomic
+from rotor_exudyn.cli.common import check_output_file
 from rotor_exudyn.conventions import DEG, FT_LBF_PER_DEG
 from rotor_exudyn.swashplate import (
     DEFAULT_PARAMETERS, PAPER_FREQUENCIES_PER_REV, ROTATION_TERMS, STATIC_CASES, build_dynamics,

@@ -6,7 +6,8 @@ import json
 import time
 from pathlib import Path
 
-from rotor_exudyn.cli.common import UsageError, atomic_folder, check_output_dir, check_output_file, write_text_atomic
+from rotor_exudyn.atomic import atomic_folder, write_text_atomic
+from rotor_exudyn.cli.common import UsageError, check_output_dir, check_output_file
 
 VALIDATIONS = ("elastica", "princeton")
 
