@@ -19,7 +19,7 @@ def add_cli(commands) -> None:
     sweep.add_argument("sweep", type=Path, metavar="SWEEP", help="sweep TOML file (docs/sweeps.md)")
     sweep.add_argument("--out", type=Path, metavar="DIR", required=True, help="output folder: runs/, manifest.csv, manifest.json, figures")
     where = sweep.add_mutually_exclusive_group()
-    where.add_argument("--workers", type=positive_int, metavar="N", help=f"local worker processes [{os.cpu_count()}, the core count]")
+    where.add_argument("--workers", type=positive_int, metavar="N", help="local worker processes [the core count]")
     where.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask distributed cluster, e.g. tcp://HOST:8786")
     sweep.add_argument("--resume", action="store_true", help="keep the runs already complete in DIR/runs and run the rest")
     sweep.set_defaults(handler=_sweep)
