@@ -305,7 +305,9 @@ def plot_sweep_output(result, output: str, axis_key: str, ax=None) -> Figure:
         points = sorted((row[column], row[output]) for row in result.rows if row["status"] == status and row[output] is not None)
         if points:
             ax.plot(*zip(*points), label=status, **style)
-    ax.set_xlabel(axis_key)
+    # Keys carry their unit in their name (radius_m, theta_0_deg); ratios and counts have none.
+    unit_suffixes = ("_m", "_deg", "_kg", "_N", "_Nm", "_rad", "_s", "_per_rev", "_per_m", "_per_rad", "_m2", "_Nm2", "_kgm", "_K")
+    ax.set_xlabel(axis_key if axis_key.split(".")[-1].endswith(unit_suffixes) else f"{axis_key} [-]")
     ax.set_ylabel(SWEEP_OUTPUT_LABELS.get(output, output))
     synthetic = "SYNTHETIC inputs (not flight data) - " if any(row.get("synthetic_inputs") for row in result.rows) else ""
     ax.set_title(f"{synthetic}{result.sweep.name}: {SWEEP_OUTPUT_LABELS.get(output, output)}", fontsize=9)

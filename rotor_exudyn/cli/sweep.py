@@ -34,14 +34,20 @@ def _sweep(args) -> int:
     executor = Executor(workers=args.workers or os.cpu_count() or 1, scheduler=args.scheduler)
     from tqdm import tqdm
 
-    bar = tqdm(total=runs, unit="run", desc=spec.name, file=sys.stderr, disable=None)
-    counts = {"failed": 0, "not converged": 0}
+    # A live bar on a terminal; in a log, one line per finished run.
+    live = sys.stderr.isatty()
+    bar = tqdm(total=runs, unit="run", desc=spec.name, file=sys.stderr, disable=not live)
+    counts = {"failed": 0, "not converged": 0, "done": 0}
 
     def progress(row, resumed=False):
+        counts["done"] += 1
         if row["status"] in counts:
             counts[row["status"]] += 1
         bar.set_postfix_str(f"failed {counts['failed']}, not converged {counts['not converged']}" + (", resumed" if resumed else ""))
         bar.update(1)
+        if not live:
+            print(f"{counts['done']}/{runs} {row['run']}: {row['status']}{' (resumed)' if resumed else ''}; failed {counts['failed']}, "
+                  f"not converged {counts['not converged']}", file=sys.stderr, flush=True)
 
     try:
         result = run_sweep(spec, args.out, executor, resume=args.resume, progress=progress)
