@@ -316,15 +316,13 @@ def plot_sweep_output(result, output: str, axis_key: str, ax=None) -> Figure:
     return fig
 
 
-def write_sweep_plots(result, folder: Path) -> list[Path]:
-    """``summary_<output>_vs_<axis>.png`` for every key output and numeric axis."""
-    from rotor_exudyn.sweep.runner import KEY_OUTPUTS
-
+def write_sweep_plots(result, outputs, folder: Path) -> list[Path]:
+    """``summary_<output>_vs_<axis>.png`` for every one of ``outputs`` and every numeric axis."""
     paths = []
     for axis in result.sweep.axes:
         if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in axis.values):
             continue
-        for output in KEY_OUTPUTS:
+        for output in outputs:
             path = folder / f"summary_{output}_vs_{axis.key.replace('.', '_')}.png"
             plot_sweep_output(result, output, axis.key).savefig(path, dpi=100)
             paths.append(path)

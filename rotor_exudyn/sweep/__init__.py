@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from rotor_exudyn.atomic import write_text_atomic
+from rotor_exudyn.plots import write_sweep_plots
 from rotor_exudyn.sweep.runner import KEY_OUTPUTS, Executor, completed, execute
 from rotor_exudyn.sweep.spec import SweepError, SweepSpec, load_sweep, run_specs
 
@@ -72,9 +73,7 @@ def write_manifest(result: SweepResult, out: Path) -> list[Path]:
     payload = {"sweep": result.sweep.name, "formulation": result.sweep.formulation, "combine": result.sweep.combine,
                "runs": [{column: row.get(column) for column in columns} for row in result.rows]}
     write_text_atomic(out / "manifest.json", json.dumps(payload, indent=2) + "\n")
-    from rotor_exudyn.plots import write_sweep_plots
-
-    return [out / "manifest.csv", out / "manifest.json"] + write_sweep_plots(result, out)
+    return [out / "manifest.csv", out / "manifest.json"] + write_sweep_plots(result, KEY_OUTPUTS, out)
 
 
 def _cell(value) -> str:

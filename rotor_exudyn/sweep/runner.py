@@ -96,14 +96,19 @@ def execute(specs: list[RunSpec], runs_folder: Path, executor: Executor, progres
             if progress:
                 progress(rows[-1])
         return rows
-    by_id = {}
     with ProcessPoolExecutor(max_workers=executor.workers) as pool:
         futures = [pool.submit(run_one, spec, str(runs_folder)) for spec in specs]
-        for future in as_completed(futures):
-            row = future.result()
-            by_id[row["run"]] = row
-            if progress:
-                progress(row)
+        return _in_order(specs, as_completed(futures), progress)
+
+
+def _in_order(specs, finished, progress) -> list[dict]:
+    """The rows of ``finished`` futures (any completion order) in the specs' order."""
+    by_id = {}
+    for future in finished:
+        row = future.result()
+        by_id[row["run"]] = row
+        if progress:
+            progress(row)
     return [by_id[spec.run_id] for spec in specs]
 
 
@@ -114,10 +119,4 @@ def _on_dask(specs, runs_folder, address, progress) -> list[dict]:
         # pure=False: every run is submitted, even with equal arguments (a resumed sweep re-runs it).
         futures = [client.submit(run_one, spec, str(runs_folder), pure=False, key=f"rotor-exudyn-{spec.run_id}-{time.time_ns()}")
                    for spec in specs]
-        by_id = {}
-        for future in dask_completed(futures):
-            row = future.result()
-            by_id[row["run"]] = row
-            if progress:
-                progress(row)
-    return [by_id[spec.run_id] for spec in specs]
+        return _in_order(specs, dask_completed(futures), progress)
