@@ -1,0 +1,103 @@
+"""The flight pipeline on a formulation with a known answer (no Exudyn, no FEM): trim, the
+remaining-error estimate, failures and interrupts, and the settling schedule.
+
+The toy formulation is a blade whose root pitch follows its controls through a known static gain
+and whose loads carry a transient that decays by a known factor rho per revolution.
+"""
+import numpy as np
+import pytest
+
+from rotor_exudyn.analysis.blade_loads import BladeLoads
+from rotor_exudyn.flight import FlightInterrupted, FlightSettings, FlightSolutionError, FormulationFailure, TrimTarget, solve_flight
+from rotor_exudyn.flight.periodicity import contraction, remaining_error
+
+STEPS = 72
+PSI = 2.0 * np.pi * np.arange(STEPS) / STEPS
+
+
+class ToyBlade:
+    """theta(psi) = gain (c_0 + c_1c cos psi + c_1s sin psi); a pitch-link-like load with a
+    1/rev part and a 3/rev transient of amplitude A rho^k in revolution k."""
+
+    name = "toy"
+    control_unit = "rad"
+
+    def __init__(self, gain=0.9, rho=0.8, fail_at=None, interrupt_at=None):
+        self.gain, self.rho, self.fail_at, self.interrupt_at = gain, rho, fail_at, interrupt_at
+        self.revolution = 0
+        self.settling = []
+
+    def initial_controls(self, target):
+        return target.as_array()
+
+    def trim_jacobian(self, loads):
+        return self.gain * np.eye(3)
+
+    def advance_revolution(self, controls, settling_ratio, on_azimuth=None):
+        self.revolution += 1
+        self.settling.append(settling_ratio)
+        if self.revolution == self.fail_at:
+            raise FormulationFailure(f"toy solver failed in revolution {self.revolution}")
+        if self.revolution == self.interrupt_at:
+            raise KeyboardInterrupt
+        c0, c1c, c1s = controls
+        theta = self.gain * (c0 + c1c * np.cos(PSI) + c1s * np.sin(PSI))
+        link = 1000.0 * np.cos(PSI) + 100.0 * self.rho ** self.revolution * np.cos(3 * PSI)
+        zero = np.zeros((1, STEPS))
+        return (BladeLoads(PSI, 0.0 * PSI, 0.0 * PSI, theta, link, np.array([0.5]), zero + 1.0, zero + 1.0, zero + 1.0),)
+
+    @property
+    def newton_iterations_per_step(self):
+        return float("nan")
+
+
+SETTINGS = FlightSettings(steps_per_rev=STEPS, max_revolutions=60, settling_revolutions=2, progress=False)
+TARGET = TrimTarget(*np.radians([10.0, 2.0, -5.0]))
+
+
+def test_the_trim_reaches_the_target_through_the_formulations_jacobian():
+    solution = solve_flight(ToyBlade(), TARGET, SETTINGS)
+    assert solution.converged and solution.formulation == "toy"
+    assert solution.trim.trimmed_within_rad < SETTINGS.trim_tolerance_rad
+    # gain 0.9: the controls end at target / 0.9, the root pitch at the target.
+    assert np.allclose(solution.trim.controls, TARGET.as_array() / 0.9, atol=1e-6)
+
+
+def test_the_remaining_error_estimate_is_exact_for_a_geometric_transient():
+    # Changes c_k = A rho^(k-1) (1 - rho): the distance still to go, A rho^k, is c_k rho / (1 - rho).
+    rho, amplitude = 0.85, 3.0
+    changes = [amplitude * rho ** (k - 1) * (1.0 - rho) for k in range(1, 8)]
+    assert contraction(changes) == pytest.approx(rho, rel=1e-12)
+    assert remaining_error(changes) == pytest.approx(amplitude * rho**7, rel=1e-12)
+    assert remaining_error([1.0, 2.0]) == np.inf   # no contraction, no estimate
+
+
+def test_the_march_reports_its_remaining_error_after_the_settling_phases():
+    solution = solve_flight(ToyBlade(rho=0.8), TARGET, SETTINGS)
+    # The 3/rev transient (100 rho^k N against the 1000 N group scale) decays by 0.8 per revolution:
+    # the estimate is 4 times the last change, which is below the tolerance.
+    assert solution.last_change < SETTINGS.periodic_tolerance
+    assert solution.estimated_error == pytest.approx(4.0 * solution.last_change, rel=1e-6)
+
+
+def test_settling_damping_is_full_then_halved_then_off():
+    blade = ToyBlade()
+    solve_flight(blade, TARGET, SETTINGS)
+    ratio = SETTINGS.settling_damping_ratio
+    schedule = blade.settling
+    assert schedule[:2] == [ratio, ratio]
+    ramp = [s for s in schedule if s is not None and s < ratio]
+    assert ramp == [ratio / 2, ratio / 4]
+    assert schedule[-1] is None
+
+
+def test_a_solver_failure_carries_the_last_complete_revolution():
+    with pytest.raises(FlightSolutionError, match="toy solver failed in revolution 4; last good revolution 3") as error:
+        solve_flight(ToyBlade(fail_at=4), TARGET, SETTINGS)
+    assert error.value.partial.revolutions == 3 and not error.value.partial.converged
+
+
+def test_an_interrupt_carries_the_last_complete_revolution():
+    with pytest.raises(FlightInterrupted, match="interrupted in revolution 3; last complete revolution 2") as error:
+        solve_flight(ToyBlade(interrupt_at=3), TARGET, SETTINGS)
+    assert error.value.partial.revolutions == 2
