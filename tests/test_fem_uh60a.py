@@ -15,7 +15,7 @@ from rotor_exudyn.validation.uh60a_torsion import span_means, torsion_only_frequ
 
 ROOT = Path(__file__).resolve().parent.parent
 CASE = ROOT / "data" / "uh60a" / "blade.toml"
-REFERENCE = ROOT.parent / "shared" / "reference-data"
+REFERENCE = ROOT / "data" / "uh60a" / "sources"   # the published tables, shipped with the project
 # Seed paper, Table 2: UH-60A blade frequencies [/rev] at 100 % speed, collective 14.5 deg, 1090 ft lb/deg.
 TABLE_2 = [("lag", 0.27), ("flap", 1.04), ("flap", 2.87), ("torsion", 4.38), ("lag", 4.76), ("flap", 5.22),
            ("flap", 7.81), ("flap", 11.44), ("lag", 12.52), ("torsion", 12.93)]
@@ -38,7 +38,6 @@ def test_case_matches_the_paper_geometry():
     assert case.tip.start_m / case.rotor.radius_m == pytest.approx(0.93, abs=0.002)
 
 
-@pytest.mark.skipif(not REFERENCE.is_dir(), reason="shared/reference-data not beside the repository")
 def test_blade_mass_equals_the_source_tables():
     """Davis stepwise mass from the hinge to Yeo's first station plus Yeo's piecewise-linear mass outboard."""
     davis = np.loadtxt(REFERENCE / "uh60a_davis1981" / "mass.dat")
@@ -146,3 +145,18 @@ def test_frequencies_cli_on_the_nonrotating_test_beam(tmp_path):
     first = json.loads(out.read_text())["modes"][0]
     assert first["type"] == "flap" and first["per_rev"] is None
     assert first["frequency_hz"] == pytest.approx(1.8751040687**2 * np.sqrt(2.0e5 / (10.0 * 6.096**4)) / (2 * np.pi), rel=1e-6)
+
+
+def test_the_shipped_property_table_is_the_conversion_of_the_shipped_sources(tmp_path):
+    import runpy
+    import sys
+
+    out = tmp_path / "blade_properties.csv"
+    argv, sys.argv = sys.argv, ["convert_blade_properties.py", "--source", str(REFERENCE), "--out", str(out)]
+    try:
+        runpy.run_path(str(ROOT / "data" / "uh60a" / "convert_blade_properties.py"), run_name="__main__")
+    except SystemExit as exit_:
+        assert not exit_.code
+    finally:
+        sys.argv = argv
+    assert out.read_bytes() == (ROOT / "data" / "uh60a" / "blade_properties.csv").read_bytes()

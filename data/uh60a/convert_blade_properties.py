@@ -1,6 +1,6 @@
 """Build ``blade_properties.csv`` (SI, docs/input_files.md) from the public UH-60A property tables.
 
-Sources (shared/reference-data/, see its README):
+Sources (data/uh60a/sources/, copied from the shared reference data; see its README):
 
 * Yeo's UH-60A property file (US Army AFDD; as used in a Dymore UH-60A blade model, W. Garre, TUM,
   2017, found in the SONATA project): EA, EI_flap, EI_lag, GJ, mass, polar inertia I11 and c.g.
@@ -132,7 +132,7 @@ def assemble(r, mass, ei_flap, ei_lag, gj, ea, cg_straight_m, i_cg) -> np.ndarra
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     here = Path(__file__).resolve().parent
-    parser.add_argument("--source", type=Path, default=here.parents[2] / "shared" / "reference-data")
+    parser.add_argument("--source", type=Path, default=here / "sources")
     parser.add_argument("--out", type=Path, default=here / "blade_properties.csv")
     args = parser.parse_args()
     davis = args.source / "uh60a_davis1981"
