@@ -112,8 +112,10 @@ class MultibodyFormulation:
 
     @property
     def newton_iterations_per_step(self) -> float:
-        steps = max(int(self._solver.it.currentStepIndex), 1)
-        return float(self._solver.it.newtonStepsCount / steps) if self._initialised else float("nan")
+        # Exudyn counts Newton iterations over the whole march but restarts its step index with
+        # every stepped revolution: divide by the steps of all revolutions.
+        steps = self._revolution * self.settings.steps_per_rev
+        return float(self._solver.it.newtonStepsCount / steps) if steps else float("nan")
 
     # -----------------------------------------------------------------------------------------
 
