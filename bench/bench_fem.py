@@ -1,6 +1,6 @@
 """Speed of the classical FEM on the UH-60A blade (20 elements, 186 DOFs); prints, never asserts.
 
-Issue 3: the eigen analysis takes well under a second; the modal time response of one revolution at
+Targets: the eigen analysis takes well under a second; the modal time response of one revolution at
 1 deg steps is at least 20x faster than the full FEM one.
 
     .venv/bin/python bench/bench_fem.py

@@ -22,6 +22,9 @@ from rotor_exudyn.flight import (
     flight_airloads, solve_flight,
 )
 from rotor_exudyn.inputs import CaseError, RotorCase, load_case
+from rotor_exudyn.multibody.formulation import MultibodyFormulation
+from rotor_exudyn.multibody.loads import BladeInputs, PitchLinkControl
+from rotor_exudyn.multibody.rotor import MultibodyOptions, build_rotor
 from rotor_exudyn.plots import write_blade_load_plots
 
 FORMULATIONS = ("multibody",)
@@ -116,10 +119,6 @@ def build_formulation(name: str, rotor_case: RotorCase, flight: FlightCase, sett
     """The named formulation's model of ``rotor_case`` driven by ``flight``'s inputs."""
     if name not in FORMULATIONS:
         raise ValueError(f"unknown formulation {name!r}: one of {', '.join(FORMULATIONS)}")
-    from rotor_exudyn.multibody.formulation import MultibodyFormulation
-    from rotor_exudyn.multibody.loads import BladeInputs, PitchLinkControl
-    from rotor_exudyn.multibody.rotor import MultibodyOptions, build_rotor
-
     model = build_rotor(rotor_case, MultibodyOptions(damping=flight.spec.damping), blades=blades)
     inputs = BladeInputs(control=PitchLinkControl(), damper_force_N=damper_force(flight), airloads=flight_airloads(flight))
     return MultibodyFormulation(model, inputs, settings)

@@ -1,4 +1,4 @@
-"""Multibody blade frequencies (free decay in the rotating frame) and c.g. offsets against the FEM (issue 5).
+"""Multibody blade frequencies (free decay in the rotating frame) and c.g. offsets against the FEM.
 
 Every expectation is the other formulation (the classical FEM of ``rotor_exudyn.fem`` on the same
 case file, collective and root springs) or an analytic signal; nothing compares the multibody code
@@ -7,7 +7,7 @@ FEM has the root torsion spring K; "collective" is the control angle at the link
 base), theta_c, in both.
 
 Tolerances
-    3 % on the first five frequencies: the target of issue 5.
+    3 % on the first five frequencies: the project's target for the multibody blade.
     Steady torsion moments, 1 % of the largest: the multibody lumps the section mass at the nodes
         (loads exact at element mid-points for a uniform load, O((h/L)^2) = 0.25 % for the linear
         centrifugal load), and its pitch link deflects 1/cos^2(theta) = 6 % more than the spring
@@ -42,7 +42,7 @@ from rotor_exudyn.multibody.frequencies import (
 DATA = Path(__file__).parent / "data"
 UH60A = Path(__file__).parent.parent / "data" / "uh60a" / "blade.toml"
 FIRST_MODES = 5
-TOLERANCE = 0.03                  # issue 5
+TOLERANCE = 0.03                  # first five frequencies against the FEM
 COLLECTIVES_DEG = (0.0, 14.5)     # 14.5 deg: the seed paper's Table 2 condition
 CG_OFFSET_M = 0.05
 NEGLIGIBLE_OFFSET_M = 1e-9        # switches the multibody to its lumped c.g.-offset masses, no physical effect

@@ -9,6 +9,8 @@ import os
 import sys
 from pathlib import Path
 
+from tqdm import tqdm
+
 from rotor_exudyn.cli.common import EXIT_NOT_CONVERGED, EXIT_OK, EXIT_SOLVER, UsageError, check_output_dir, positive_int
 from rotor_exudyn.run import FORMULATIONS
 from rotor_exudyn.sweep import Executor, load_sweep, run_sweep
@@ -32,8 +34,6 @@ def _sweep(args) -> int:
     if args.out.is_dir() and (args.out / "runs").is_dir() and any((args.out / "runs").iterdir()) and not args.resume:
         raise UsageError(f"--out {args.out}: holds runs of an earlier sweep; give --resume to keep them, or another folder")
     executor = Executor(workers=args.workers or os.cpu_count() or 1, scheduler=args.scheduler)
-    from tqdm import tqdm
-
     # A live bar on a terminal; in a log, one line per finished run.
     live = sys.stderr.isatty()
     bar = tqdm(total=runs, unit="run", desc=spec.name, file=sys.stderr, disable=not live)

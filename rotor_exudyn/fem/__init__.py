@@ -1,5 +1,5 @@
 """In-house classical FEM of the rotor blade: second-order (moderate deflection) nonlinear beam,
-full and modal (issue 3). Never imports Exudyn.
+full and modal. Never imports Exudyn.
 
 Layers: shapes, jet -> energy -> element -> mesh/assembly/root -> model -> static, modes,
 reduction, integrate -> loads, fanplot -> cli. The formulation is in docs/fem_formulation.md.

@@ -65,8 +65,7 @@ class MultibodyFormulation:
         self._solver = exu.MainSolverImplicitSecondOrder()
         self._initialised = False
         self._revolution = 0
-        self._settling: float | None = None
-        _set_damping(model, None)
+        self._settling: float | None = None   # build_rotor leaves the nominal damping in place
 
     # --- the Formulation protocol ----------------------------------------------------------
 

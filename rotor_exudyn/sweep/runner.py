@@ -24,7 +24,6 @@ from rotor_exudyn.inputs import CaseError
 from rotor_exudyn.sweep.spec import RunSpec
 
 RECORD = "record.json"
-STATUSES = ("converged", "not converged", "failed")
 
 
 @dataclass(frozen=True)

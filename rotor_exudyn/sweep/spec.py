@@ -22,6 +22,7 @@ prefixed with the axis and the value.
 """
 from __future__ import annotations
 
+import copy
 import itertools
 import math
 import tempfile
@@ -183,7 +184,7 @@ def run_specs(sweep: SweepSpec) -> list[RunSpec]:
         flight_path = Path(parameters.get(FLIGHT_FILE_AXIS, sweep.flight))
         if flight_path not in flight_bases:
             flight_bases[flight_path] = _document(flight_path, FLIGHT_FILE_KEYS)
-        documents = {"blade_case": _copy(blade_base), "flight_case": _copy(flight_bases[flight_path])}
+        documents = {"blade_case": copy.deepcopy(blade_base), "flight_case": copy.deepcopy(flight_bases[flight_path])}
         for key, value in parameters.items():
             if key == FLIGHT_FILE_AXIS:
                 continue
@@ -216,6 +217,3 @@ def _document(path: Path, file_keys) -> dict:
             document[table][key] = str((path.parent / document[table][key]).resolve())
     return document
 
-
-def _copy(document: dict) -> dict:
-    return {k: (_copy(v) if isinstance(v, dict) else list(v) if isinstance(v, list) else v) for k, v in document.items()}
