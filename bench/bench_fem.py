@@ -39,7 +39,7 @@ def main() -> None:
     omega = model.omega_rad_s
     t = np.arange(361) * (np.radians(1.0) / omega)          # one revolution at 1 deg steps
     unit_lift = distributed_loads(model, steady.q, 0.0, 1.0, 0.0)
-    load = lambda time_s: 300.0 * np.cos(3 * omega * time_s) * unit_lift  # noqa: E731 - 300 N/m at 3/rev
+    load = lambda time_s, q: 300.0 * np.cos(3 * omega * time_s) * unit_lift  # noqa: E731 - 300 N/m at 3/rev
     reduced = modal_model(model, steady, 10)
     t_modal, _ = best_of(3, lambda: integrate_hht(reduced, load, t, alpha=-0.1))
     t_full, history = best_of(1, lambda: integrate_hht(FullSystem(model, steady), load, t, alpha=-0.1))

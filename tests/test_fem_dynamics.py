@@ -71,7 +71,7 @@ def test_hht_matches_the_exact_forced_response_of_one_mode_at_second_order(tmp_p
     omega_n = reduced.frequency_rad_s[0]
     omega_f = 0.6 * omega_n
     modal_unit_load = state_arrays(model, steady.q).mass @ reduced.basis[:, 0]   # phi^T f = 1
-    load = lambda t: np.sin(omega_f * t) * modal_unit_load  # noqa: E731
+    load = lambda t, q: np.sin(omega_f * t) * modal_unit_load  # noqa: E731
     period = 2 * np.pi / omega_n
     errors = []
     for steps in (200, 400):
@@ -93,7 +93,7 @@ def test_full_and_modal_agree_when_all_modes_are_kept_and_the_motion_is_small(tm
     full = FullSystem(model, steady)
     base = distributed_loads(model, steady.q, 0.1, 1.0, 0.01)
     omega = model.omega_rad_s
-    load = lambda t: base * (1.0 + np.sin(3 * omega * t))  # noqa: E731
+    load = lambda t, q: base * (1.0 + np.sin(3 * omega * t))  # noqa: E731
     t = np.linspace(0.0, 2 * np.pi / omega, 121)
     a, b = integrate_hht(full, load, t, alpha=-0.05), integrate_hht(reduced, load, t, alpha=-0.05)
     moment_full = sectional_loads(model, a.q, [1.0, 3.0]).flap_moment_Nm
@@ -113,7 +113,7 @@ def test_harmonics_of_the_damped_periodic_response_match_the_frequency_domain_so
     reduced = modal_model(model, steady, 10, damping_ratio=0.2)
     omega = model.omega_rad_s
     base = distributed_loads(model, steady.q, 0.0, 5.0, 0.0)
-    load = lambda t: base * np.cos(3 * omega * t)  # noqa: E731
+    load = lambda t, q: base * np.cos(3 * omega * t)  # noqa: E731
     steps_per_rev = 360
     t = np.arange(8 * steps_per_rev + 1) * (2 * np.pi / omega / steps_per_rev)
     history = integrate_hht(reduced, load, t, alpha=0.0)

@@ -5,6 +5,7 @@ are checked against central finite differences of the energies themselves (an in
 the same derivatives), and against properties every beam model must have.
 """
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -169,3 +170,20 @@ def test_pretwist_and_collective_are_stress_free(tmp_path):
     # round-off only: the strain measures vanish identically for a rigidly pitched, pretwisted blade
     assert arrays.strain_energy_J < 1e-20
     assert np.abs(arrays.restoring).max() < 1e-9
+
+
+def test_the_residual_path_gives_the_tangent_path_force_and_strain_rate():
+    """``restoring_force`` (first-order jets, complex-step strain rate) against the second-order
+    evaluation: the same restoring force, and K_U(q) q. from the assembled strain tangent."""
+    from rotor_exudyn.fem import build_model, steady_state
+    from rotor_exudyn.fem.model import restoring_and_strain_tangent, restoring_force
+    from rotor_exudyn.inputs import load_case
+
+    model = build_model(load_case(Path(__file__).resolve().parent.parent / "data" / "uh60a" / "blade.toml"))
+    rng = np.random.default_rng(3)
+    q = steady_state(model, np.radians(12.0)).q + 1e-3 * rng.standard_normal(model.dof_count)
+    q_dot = rng.standard_normal(model.dof_count)
+    restoring, _, k_strain = restoring_and_strain_tangent(model, q)
+    residual, strain_rate = restoring_force(model, q, q_dot)
+    assert np.abs(residual - restoring).max() <= 1e-12 * np.abs(restoring).max()
+    assert np.abs(strain_rate - k_strain @ q_dot).max() <= 1e-12 * np.abs(strain_rate).max()

@@ -124,3 +124,20 @@ def kinetic_energy_density(u, v, w, dv, dw, phi, u_t, v_t, w_t, dv_t, dw_t, phi_
                       + p.J_flap_kgm * (spin[1] + k.angular_velocity[1]).square()
                       + p.J_lag_kgm * (spin[2] + k.angular_velocity[2]).square())
     return translation + rotation
+
+
+def centrifugal_potential_density(u, v, w, dv, dw, phi, p: PointProperties, omega_rad_s: float, precone_rad: float) -> Jet:
+    """T_0' [J/m]: the kinetic energy density at zero rates relative to the rotating frame (its
+    q-gradient is the centrifugal force), written out without the rate terms."""
+    theta = phi + p.twist_rad
+    c, s = cos(theta), sin(theta)
+    half_dv2, half_dw2 = 0.5 * dv.square(), 0.5 * dw.square()
+    e_y = (-(dv * c) - dw * s, c - half_dv2 * c - dv * dw * s, s - half_dw2 * s)
+    e_z = (dv * s - dw * c, half_dv2 * s - s - dv * dw * c, c - half_dw2 * c)
+    e_x = (1.0 - half_dv2 - half_dw2, dv, dw)
+    eta = p.cg_offset_m
+    px, py, pz = u + p.x_m + e_y[0] * eta, v + e_y[1] * eta, w + e_y[2] * eta
+    om_x, om_z = omega_rad_s * np.sin(precone_rad), omega_rad_s * np.cos(precone_rad)
+    translation = 0.5 * p.mass_kg_per_m * ((py * om_z).square() + (px * om_z - pz * om_x).square() + (py * om_x).square())
+    spin = [axis[0] * om_x + axis[2] * om_z for axis in (e_x, e_y, e_z)]
+    return translation + 0.5 * (p.J_polar_kgm * spin[0].square() + p.J_flap_kgm * spin[1].square() + p.J_lag_kgm * spin[2].square())

@@ -13,7 +13,8 @@ for y_{n+1} by Newton's method with the Jacobian M / (beta h^2) + (1 + alpha)(K_
 
 A *system* is :class:`FullSystem` (nonlinear full FEM on the free DOFs) or
 ``reduction.ModalModel`` (linear, modal coordinates); both map the full nodal load vector
-``load_fn(t) -> (N,)`` to their own coordinates.
+``load_fn(t, q) -> (N,)`` to their own coordinates. The load function sees the physical state q,
+so follower loads (airloads in the deformed section frame) are evaluated where the blade is.
 """
 from __future__ import annotations
 
@@ -22,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from rotor_exudyn.fem.model import FemModel, damping_matrix, restoring_arrays, state_arrays
+from rotor_exudyn.fem.model import FemModel, damping_matrix, restoring_and_strain_tangent, restoring_force, state_arrays
 from rotor_exudyn.fem.static import SteadyState
 
 NEWTON_TOLERANCE = 1e-9   # residual relative to the largest force term of the step
@@ -32,7 +33,7 @@ MAX_NEWTON = 20
 class FullSystem:
     """The nonlinear full FEM about its steady state, coordinates = free DOFs of q.
 
-    M y.. + (C + G) y. + r(q) = f_ext(t)[free], with r = f_U - f_cf + K_root q - K_c theta_c e_pitch
+    M y.. + (C + G) y. + r(q) = f_ext(t, q)[free], with r = f_U - f_cf + K_root q - K_c theta_c e_pitch
     fully nonlinear; M and G are taken at the steady state. G is exactly constant for the elastic-axis
     terms (the Coriolis coupling 2 Omega m (u. v - v. u) of T_1 = m Omega . (p x p.) is linear in q);
     only its small c.g.-offset and rotary-inertia parts vary with q and are frozen at q_0, like M
@@ -41,17 +42,29 @@ class FullSystem:
 
     is_linear = False
 
-    def __init__(self, model: FemModel, steady: SteadyState, extra_damping: np.ndarray | None = None):
-        """``extra_damping`` (N, N), e.g. ``modal_damping_matrix``, is added to the root dampers."""
+    def __init__(self, model: FemModel, steady: SteadyState, extra_damping: np.ndarray | None = None,
+                 strain_rate_damping_s: float = 0.0):
+        """``extra_damping`` (N, N), e.g. ``modal_damping_matrix``, is added to the root dampers;
+        ``strain_rate_damping_s`` is beta of the structural damping force beta K_U(q) q. (``set_damping``)."""
         self.model = model
         self.steady = steady
         self.free = model.free_dofs()
         arrays = state_arrays(model, steady.q)
         self._mass = arrays.mass[np.ix_(self.free, self.free)]
-        damping = damping_matrix(model) + (0.0 if extra_damping is None else extra_damping)
-        self._damping = (damping + arrays.gyroscopic)[np.ix_(self.free, self.free)]
+        self._base_damping = damping_matrix(model) + arrays.gyroscopic
+        self.set_damping(extra_damping, strain_rate_damping_s)
         self._control = model.root.control_load(model.dof_count, steady.collective_rad)[self.free]
         self._q = steady.q.copy()
+
+    def set_damping(self, extra_damping: np.ndarray | None, strain_rate_damping_s: float = 0.0) -> None:
+        """Replace the damping added to the root dampers and Coriolis terms: a constant matrix (N, N)
+        or None, and the structural damping beta K_U(q) q., with K_U the strain-energy tangent at the
+        current state. Taken at the current state, it vanishes for rigid motions (a K_U frozen at
+        the undeformed blade would damp the axial shortening of a rigidly flapping blade: 3.6 kN
+        of spurious axial force on counter 8534 at 1 % structural damping)."""
+        damping = self._base_damping + (0.0 if extra_damping is None else extra_damping)
+        self._damping = damping[np.ix_(self.free, self.free)]
+        self._beta = float(strain_rate_damping_s)
 
     @property
     def size(self) -> int:
@@ -66,11 +79,20 @@ class FullSystem:
     def generalised_load(self, load: np.ndarray) -> np.ndarray:
         return np.asarray(load)[self.free]
 
-    def forces(self, y: np.ndarray, y_dot: np.ndarray):
-        """(F(y, y.), K_t, C_t) with F = r(q) + (C + G) y."""
-        restoring, tangent = restoring_arrays(self.model, self.to_physical(y))
-        force = restoring[self.free] - self._control + self._damping @ y_dot
-        return force, tangent[np.ix_(self.free, self.free)], self._damping
+    def generalised_tangent(self, matrix: np.ndarray) -> np.ndarray:
+        """A load tangent dload/dq (N, N) in the system's coordinates."""
+        return np.asarray(matrix)[np.ix_(self.free, self.free)]
+
+    def force(self, y: np.ndarray, y_dot: np.ndarray) -> np.ndarray:
+        """F(y, y.) = r(q) + (C + G) y. + beta K_U(q) y. (no tangent matrices: first-order jets)."""
+        restoring, strain_rate = restoring_force(self.model, self.to_physical(y), self.rates_to_physical(y_dot))
+        return restoring[self.free] - self._control + self._damping @ y_dot + self._beta * strain_rate[self.free]
+
+    def tangents(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(K_t, C_t) at y: dF/dy (without the structural damping's dK_U/dq y. term) and dF/dy."""
+        _, tangent, k_strain = restoring_and_strain_tangent(self.model, self.to_physical(y))
+        free = np.ix_(self.free, self.free)
+        return tangent[free], self._damping + self._beta * k_strain[free]
 
     def to_physical(self, y: np.ndarray) -> np.ndarray:
         y = np.asarray(y)
@@ -118,65 +140,123 @@ class IntegrationError(RuntimeError):
     """Newton's method did not converge within a time step."""
 
 
-def integrate_hht(system, load_fn, t, alpha: float = -0.1) -> TimeHistory:
+def integrate_hht(system, load_fn, t, alpha: float = -0.1, tolerance: float = NEWTON_TOLERANCE) -> TimeHistory:
     """Integrate ``system`` from rest at its initial coordinates over the times ``t``.
 
     Parameters
     ----------
     system : FullSystem or ModalModel
-    load_fn : callable t [s] -> (N,) full nodal load vector [N, N m]
+    load_fn : callable (t [s], q (N,) [m, rad]) -> (N,) full nodal load vector [N, N m]; it sees
+        the state, so follower loads are evaluated at the current iterate
     t : (nt,) increasing output times; the steps are their differences [s]
     alpha : HHT parameter in [-1/3, 0]
+    tolerance : Newton residual relative to the step's largest force term
 
     Raises
     ------
     ValueError for alpha outside [-1/3, 0]; IntegrationError if a step does not converge.
     """
-    if not -1.0 / 3.0 <= alpha <= 0.0:
-        raise ValueError(f"HHT alpha must lie in [-1/3, 0], got {alpha!r}")
     t = np.asarray(t, dtype=float)
-    beta, gamma = (1.0 - alpha) ** 2 / 4.0, 0.5 - alpha
-    mass = system.mass_matrix()
-    y = system.initial_coordinates()
-    v = np.zeros_like(y)
-    load = system.generalised_load(load_fn(t[0]))
-    force, _, _ = system.forces(y, v)
-    a = scipy.linalg.solve(mass, load - force, assume_a="sym")
-    ys, vs, iterations = [y], [v], [0]
-    for t_next, h in zip(t[1:], np.diff(t)):
-        load_next = system.generalised_load(load_fn(t_next))
-        y_next, v_next, a_next, force_next, count = _hht_step(system, mass, y, v, a, force, load, load_next,
-                                                              h, alpha, beta, gamma)
-        y, v, a, force, load = y_next, v_next, a_next, force_next, load_next
-        ys.append(y)
-        vs.append(v)
-        iterations.append(count)
+    stepper = HhtStepper(system, load_fn, float(t[0]), alpha, tolerance)
+    ys, vs, iterations = [stepper.y], [stepper.v], [0]
+    for h in np.diff(t):
+        iterations.append(stepper.step(float(h)))
+        ys.append(stepper.y)
+        vs.append(stepper.v)
     coordinates = np.array(ys)
     return TimeHistory(t_s=t, q=system.to_physical(coordinates), q_dot=system.rates_to_physical(np.array(vs)),
                        coordinates=coordinates, newton_iterations=np.array(iterations), alpha=alpha)
 
 
-def _hht_step(system, mass, y, v, a, force, load, load_next, h, alpha, beta, gamma):
-    predictor = y + h * v + h * h * (0.5 - beta) * a
-    y_next = y + h * v + 0.5 * h * h * a  # constant-acceleration guess
-    rhs = (1.0 + alpha) * load_next - alpha * load + alpha * force
-    for iteration in range(1, MAX_NEWTON + 1):
-        a_next = (y_next - predictor) / (beta * h * h)
-        v_next = v + h * ((1.0 - gamma) * a + gamma * a_next)
-        force_next, k_t, c_t = system.forces(y_next, v_next)
-        residual = mass @ a_next + (1.0 + alpha) * force_next - rhs
-        scale = max(np.linalg.norm(mass @ a_next), np.linalg.norm(force_next), np.linalg.norm(rhs), 1.0)
-        if iteration > 1 and np.linalg.norm(residual) <= NEWTON_TOLERANCE * scale:
-            return y_next, v_next, a_next, force_next, iteration - 1
-        jacobian = mass / (beta * h * h) + (1.0 + alpha) * (k_t + gamma / (beta * h) * c_t)
-        y_next = y_next - scipy.linalg.solve(jacobian, residual)
-        if system.is_linear:
+class HhtStepper:
+    """The HHT-alpha march of a system, one step at a time (module doc), from rest.
+
+    Between steps the caller may change the system's damping (then ``refresh``) or the load
+    function's inputs. Newton's method is modified: the LU factors of the iteration matrix are
+    reused for as long as they converge fast (always, for a linear system, until h or the damping
+    changes), and the loads are re-evaluated at every iterate, which makes the follower part of
+    the loads converge as a fixed point.
+    """
+
+    # A nonlinear system's iteration matrix is refactored once a step needs more iterations than this.
+    REFACTOR_AFTER = 3
+
+    def __init__(self, system, load_fn, t0: float = 0.0, alpha: float = -0.1, tolerance: float = NEWTON_TOLERANCE,
+                 load_tangent=None):
+        """``load_tangent(t, q)``, if given, is dload/dq (N, N) of the state-dependent loads: it
+        joins the iteration matrix, so that Newton's method stays quadratic for follower loads."""
+        if not -1.0 / 3.0 <= alpha <= 0.0:
+            raise ValueError(f"HHT alpha must lie in [-1/3, 0], got {alpha!r}")
+        self.system, self.load_fn, self.alpha, self.tolerance = system, load_fn, alpha, tolerance
+        self.load_tangent = load_tangent
+        self.beta, self.gamma = (1.0 - alpha) ** 2 / 4.0, 0.5 - alpha
+        self.mass = system.mass_matrix()
+        self.t = t0
+        self.y = system.initial_coordinates()
+        self.v = np.zeros_like(self.y)
+        self._factors = None
+        self._factored_for = None
+        self.refresh()
+
+    def refresh(self) -> None:
+        """Re-evaluate force, load and acceleration at the current state (after a damping change)."""
+        system = self.system
+        self.load = system.generalised_load(self.load_fn(self.t, system.to_physical(self.y)))
+        self.force = system.force(self.y, self.v)
+        self.a = scipy.linalg.solve(self.mass, self.load - self.force, assume_a="sym")
+        self._factors = None
+        self._last_a, self._last_h = None, None
+
+    def step(self, h: float) -> int:
+        """Advance by h [s]; returns the Newton iterations taken."""
+        system, alpha, beta, gamma = self.system, self.alpha, self.beta, self.gamma
+        y, v, a = self.y, self.v, self.a
+        t_next = self.t + h
+        predictor = y + h * v + h * h * (0.5 - beta) * a
+        # First guess: the acceleration extrapolated linearly from the last two steps (one Newton
+        # correction fewer per step than a constant-acceleration guess, measured on the UH-60A).
+        a_guess = a if self._last_a is None or self._last_h != h else 2.0 * a - self._last_a
+        y_next = predictor + beta * h * h * a_guess
+        history = -alpha * self.load + alpha * self.force
+        fresh = False
+        previous = np.inf
+        for iteration in range(1, MAX_NEWTON + 1):
             a_next = (y_next - predictor) / (beta * h * h)
             v_next = v + h * ((1.0 - gamma) * a + gamma * a_next)
-            force_next, _, _ = system.forces(y_next, v_next)
-            return y_next, v_next, a_next, force_next, 1
-    raise IntegrationError(f"HHT step did not converge in {MAX_NEWTON} Newton iterations "
-                           f"(|r| = {np.linalg.norm(residual):.3g}, scale {scale:.3g})")
+            force_next = system.force(y_next, v_next)
+            load_next = system.generalised_load(self.load_fn(t_next, system.to_physical(y_next)))
+            rhs = (1.0 + alpha) * load_next + history
+            residual = self.mass @ a_next + (1.0 + alpha) * force_next - rhs
+            scale = max(np.linalg.norm(self.mass @ a_next), np.linalg.norm(force_next), np.linalg.norm(rhs), 1.0)
+            norm = float(np.linalg.norm(residual))
+            if not np.isfinite(norm):
+                break
+            if iteration > 1 and norm <= self.tolerance * scale:
+                break
+            slow = iteration > self.REFACTOR_AFTER or norm > previous
+            if self._factors is None or self._factored_for != h or (slow and not fresh):
+                self._factor(y_next, h, t_next)
+                fresh = True
+            previous = norm
+            y_next = y_next - scipy.linalg.lu_solve(self._factors, residual)
+        if not (np.isfinite(norm) and norm <= self.tolerance * scale):
+            raise IntegrationError(f"HHT step to t = {t_next:.6g} s did not converge in {iteration} Newton iterations "
+                                   f"(|r| = {norm:.3g}, scale {scale:.3g})")
+        if not system.is_linear and iteration - 1 > self.REFACTOR_AFTER:
+            self._factors = None   # slow convergence: a fresh matrix for the next step
+        self._last_a, self._last_h = self.a, h
+        self.t, self.y, self.v, self.a = t_next, y_next, v_next, a_next
+        self.force, self.load = force_next, load_next
+        return iteration - 1
+
+    def _factor(self, y, h, t) -> None:
+        k_t, c_t = self.system.tangents(y)
+        if self.load_tangent is not None:
+            k_t = k_t - self.system.generalised_tangent(self.load_tangent(t, self.system.to_physical(y)))
+        beta, gamma, alpha = self.beta, self.gamma, self.alpha
+        jacobian = self.mass / (beta * h * h) + (1.0 + alpha) * (k_t + gamma / (beta * h) * c_t)
+        self._factors = scipy.linalg.lu_factor(jacobian)
+        self._factored_for = h
 
 
 def last_revolution(t_s: np.ndarray, omega_rad_s: float) -> np.ndarray:

@@ -128,12 +128,30 @@ def state_arrays(model: FemModel, q: np.ndarray) -> StateArrays:
 
 def restoring_arrays(model: FemModel, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(restoring, tangent) of :class:`StateArrays` only, without the mass and gyroscopic matrices."""
+    restoring, tangent, _ = restoring_and_strain_tangent(model, q)
+    return restoring, tangent
+
+
+def restoring_force(model: FemModel, q: np.ndarray, q_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(restoring (N,), K_U(q) q. (N,)): the restoring force of :class:`StateArrays` and the rate
+    of the strain-energy force along q., without any tangent matrix (residual evaluations)."""
+    mesh = model.mesh
+    strain, rate = element.strain_force_and_rate(mesh, q, q_dot, model.points)
+    f_cf = element.centrifugal_force(mesh, q, model.points, model.omega_rad_s, model.precone_rad)
+    k_root = model.root.stiffness_matrix(mesh.dof_count)
+    return assemble_vector(mesh, strain - f_cf) + k_root @ q, assemble_vector(mesh, rate)
+
+
+def restoring_and_strain_tangent(model: FemModel, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(restoring, tangent, K_U): as ``restoring_arrays``, and the strain-energy tangent K_U(q)
+    alone (what strain-rate damping scales: K_U(q) q. is the rate of the strain-energy force)."""
     mesh = model.mesh
     strain = element.strain_arrays(mesh, q, model.points)
     f_cf, k_cf = element.centrifugal_arrays(mesh, q, model.points, model.omega_rad_s, model.precone_rad)
     k_root = model.root.stiffness_matrix(mesh.dof_count)
+    k_strain = assemble_matrix(mesh, strain.stiffness)
     return (assemble_vector(mesh, strain.force - f_cf) + k_root @ q,
-            assemble_matrix(mesh, strain.stiffness + k_cf) + k_root)
+            k_strain + assemble_matrix(mesh, k_cf) + k_root, k_strain)
 
 
 def damping_matrix(model: FemModel) -> np.ndarray:

@@ -61,9 +61,17 @@ class ModalModel:
         """Phi^T (f - f_static) for a full nodal load vector f (N,)."""
         return self.basis.T @ (np.asarray(load) - self.static_load)
 
-    def forces(self, eta: np.ndarray, eta_dot: np.ndarray):
-        """(K eta + C eta., K, C): internal force and its tangents."""
-        return self.stiffness @ eta + self.damping @ eta_dot, self.stiffness, self.damping
+    def generalised_tangent(self, matrix: np.ndarray) -> np.ndarray:
+        """A load tangent dload/dq (N, N) in modal coordinates, Phi^T (dload/dq) Phi."""
+        return self.basis.T @ matrix @ self.basis
+
+    def force(self, eta: np.ndarray, eta_dot: np.ndarray) -> np.ndarray:
+        """K eta + C eta.: the internal force."""
+        return self.stiffness @ eta + self.damping @ eta_dot
+
+    def tangents(self, eta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(K, C): the internal force's tangents (constant)."""
+        return self.stiffness, self.damping
 
     def to_physical(self, eta: np.ndarray) -> np.ndarray:
         """q = q_0 + Phi eta, for eta of shape (n,) or (nt, n)."""
@@ -74,19 +82,55 @@ class ModalModel:
 
 
 def modal_model(model: FemModel, steady: SteadyState, n: int = DEFAULT_MODES,
-                system: LinearSystem | None = None, basis: Modes | None = None, damping_ratio=0.0) -> ModalModel:
+                system: LinearSystem | None = None, basis: Modes | None = None, damping_ratio=0.0,
+                corrections=()) -> ModalModel:
     """Project the blade linearised about ``steady`` on its first ``n`` coupled modes.
 
     ``damping_ratio`` (scalar or (n,)) adds modal viscous damping 2 zeta_k omega_k on the diagonal
     (the seed paper uses 4-5 % critical in flap to match the measured 1/rev flapping); the full-FEM
     equivalent is ``integrate.modal_damping_matrix``.
+
+    ``corrections``: load vectors (N,) whose static response the basis must hold exactly (static
+    correction vectors, appended after the modes; ``static_corrections``).
     """
     system = system or linearise(model, steady)
     basis = basis or modes(model, steady, n, system)
     phi = basis.shapes[:, :n]
-    project = lambda matrix: phi.T @ matrix @ phi  # noqa: E731 - a one-line projection reads best
     omega = basis.frequency_rad_s[:n]
-    damping = project(system.damping + system.gyroscopic) + np.diag(2.0 * np.broadcast_to(damping_ratio, omega.shape) * omega)
+    if len(corrections):
+        extra, extra_omega = static_corrections(system, phi, corrections)
+        phi, omega = np.hstack([phi, extra]), np.concatenate([omega, extra_omega])
+    project = lambda matrix: phi.T @ matrix @ phi  # noqa: E731 - a one-line projection reads best
+    ratio = np.zeros(omega.shape)
+    ratio[:n] = np.broadcast_to(damping_ratio, (n,))
+    damping = project(system.damping + system.gyroscopic) + np.diag(2.0 * ratio * omega)
     return ModalModel(basis=phi, frequency_rad_s=omega, mass=project(system.mass),
                       damping=damping, stiffness=project(system.stiffness),
                       q_steady=steady.q.copy(), static_load=steady.static_load.copy())
+
+
+def static_corrections(system: LinearSystem, phi: np.ndarray, loads) -> tuple[np.ndarray, np.ndarray]:
+    """Static correction vectors of ``loads`` for the modal basis ``phi`` (N, n): (shapes (N, k), omega (k,)).
+
+    A concentrated load excites every mode, and a few modes hold only part of its static response:
+    on the UH-60A the first 10 modes give 40 % of the root-pitch flexibility under a moment on the
+    root torsion spring, the path of the controls (sum of phi_root^2 / omega^2 against 1 / K_c).
+    The static response K_T^-1 f of each load, made M-orthogonal to the modes and to the corrections
+    before it and mass-normalised, completes the basis; being M-orthogonal to eigenvectors it is
+    K_T-orthogonal to them too, so the projected stiffness stays diagonal, with omega^2 = psi^T K_T psi.
+    """
+    free = system.free
+    mass, stiffness = system.mass, system.stiffness
+    columns = []
+    for load in loads:
+        psi = np.zeros(mass.shape[0])
+        psi[free] = np.linalg.solve(stiffness[np.ix_(free, free)], np.asarray(load, dtype=float)[free])
+        size = float(np.sqrt(psi @ mass @ psi))
+        for other in [*phi.T, *columns]:
+            psi -= (other @ mass @ psi) * other
+        norm = float(np.sqrt(psi @ mass @ psi))
+        if norm > 1e-9 * size:   # a load whose response the basis already holds adds nothing
+            columns.append(psi / norm)
+    shapes = np.array(columns).T.reshape(mass.shape[0], len(columns))
+    omega = np.sqrt(np.clip(np.einsum("in,ij,jn->n", shapes, stiffness, shapes), 0.0, None))
+    return shapes, omega
