@@ -6,7 +6,8 @@ Solves, for the free DOFs of q at control angle theta_c,
 
 by Newton's method with the exact tangent (``model.state_arrays``), starting from the rigidly pitched
 undeformed blade (phi = theta_c). If full Newton does not converge, the load (rotor speed squared
-and f_ext) is applied in increments, each solved by Newton (continuation).
+and f_ext) is applied in increments, each solved by Newton (continuation); failing that, f_ext
+alone in increments at full rotor speed from the centrifugal solution.
 """
 from __future__ import annotations
 
@@ -80,6 +81,18 @@ def steady_state(model: FemModel, collective_rad: float, static_load: np.ndarray
             continue
         return SteadyState(q=q, collective_rad=float(collective_rad), omega_rad_s=model.omega_rad_s,
                            static_load=f_ext, iterations=iterations, residual_norm=residual)
+    if np.any(f_ext):
+        # Heavy airloads on a soft articulated blade: the rotor speed and the load raised together
+        # can fail where the load raised at full speed, from the centrifugal solution, does not.
+        unloaded = steady_state(model, collective_rad)
+        for steps in CONTINUATION_STEPS[1:]:
+            try:
+                q, iterations, residual = _load_continuation(model, collective_rad, f_ext, steps, unloaded.q)
+            except (SteadyStateError, np.linalg.LinAlgError, scipy.linalg.LinAlgError) as error:
+                failures.append(f"{steps} load step(s) at full speed: {error}")
+                continue
+            return SteadyState(q=q, collective_rad=float(collective_rad), omega_rad_s=model.omega_rad_s,
+                               static_load=f_ext, iterations=unloaded.iterations + iterations, residual_norm=residual)
     raise SteadyStateError("steady state did not converge: " + "; ".join(failures))
 
 
@@ -91,6 +104,15 @@ def _continuation(model: FemModel, collective_rad: float, f_ext: np.ndarray, ste
     for fraction in np.arange(1, steps + 1) / steps:
         stage = dataclasses.replace(model, omega_rad_s=model.omega_rad_s * np.sqrt(fraction))
         q, iterations, residual = _newton(stage, collective_rad, fraction * f_ext, q)
+        total += iterations
+    return q, total, residual
+
+
+def _load_continuation(model: FemModel, collective_rad: float, f_ext: np.ndarray, steps: int, q: np.ndarray):
+    total = 0
+    residual = 0.0
+    for fraction in np.arange(1, steps + 1) / steps:
+        q, iterations, residual = _newton(model, collective_rad, fraction * f_ext, q)
         total += iterations
     return q, total, residual
 
