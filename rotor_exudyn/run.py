@@ -21,13 +21,16 @@ from rotor_exudyn.flight import (
     FlightInputsInfo, FlightInterrupted, FlightSettings, FlightSolution, FlightSolutionError, TrimTarget, damper_force,
     flight_airloads, solve_flight,
 )
+from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
 from rotor_exudyn.inputs import CaseError, RotorCase, load_case
 from rotor_exudyn.multibody.formulation import MultibodyFormulation
 from rotor_exudyn.multibody.loads import BladeInputs, PitchLinkControl
 from rotor_exudyn.multibody.rotor import MultibodyOptions, build_rotor
 from rotor_exudyn.plots import write_blade_load_plots
 
-FORMULATIONS = ("multibody",)
+FORMULATIONS = ("multibody", "fem", "modal")
+# Coupled modes kept by the modal FEM (the seed paper's first 10).
+MODAL_MODES = 10
 # Radius and rotor speed of the blade file and the flight file must agree to this fraction.
 CONSISTENCY_RTOL = 1e-3
 # The airloads' integrated thrust must match the flight's weight to this fraction. Thrust and
@@ -119,6 +122,12 @@ def build_formulation(name: str, rotor_case: RotorCase, flight: FlightCase, sett
     """The named formulation's model of ``rotor_case`` driven by ``flight``'s inputs."""
     if name not in FORMULATIONS:
         raise ValueError(f"unknown formulation {name!r}: one of {', '.join(FORMULATIONS)}")
+    if name in ("fem", "modal"):
+        if blades != 1:
+            raise ValueError(f"the {name} formulation models one blade in the rotating frame, not {blades}")
+        solver = FemSolverSettings(modes=MODAL_MODES if name == "modal" else None)
+        inputs = FemInputs(airloads=flight_airloads(flight), damper_force_N=damper_force(flight))
+        return FemFormulation(rotor_case, inputs, flight.spec.damping, settings, solver)
     model = build_rotor(rotor_case, MultibodyOptions(damping=flight.spec.damping), blades=blades)
     inputs = BladeInputs(control=PitchLinkControl(), damper_force_N=damper_force(flight), airloads=flight_airloads(flight))
     return MultibodyFormulation(model, inputs, settings)
@@ -151,8 +160,12 @@ def inputs_info(flight: FlightCase) -> FlightInputsInfo:
 
 # --- outputs -----------------------------------------------------------------------------------
 
-FORMULATION_TITLES = {"multibody": "multibody (Exudyn)"}
-FORMULATION_DESCRIPTIONS = {"multibody": "multibody (Exudyn geometrically exact beam)"}
+FORMULATION_TITLES = {"multibody": "multibody (Exudyn)", "fem": "full FEM", "modal": f"modal FEM ({MODAL_MODES} modes)"}
+FORMULATION_DESCRIPTIONS = {
+    "multibody": "multibody (Exudyn geometrically exact beam)",
+    "fem": "full FEM (classical second-order nonlinear beam, root torsion spring)",
+    "modal": f"modal FEM (first {MODAL_MODES} coupled modes about the steady state)",
+}
 
 
 def title(run: FlightRun) -> str:

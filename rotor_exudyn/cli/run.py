@@ -28,7 +28,7 @@ def add_cli(commands) -> None:
     run = commands.add_parser("run", help="structural loads of a flight case (default: UH-60A counter 8534 on the multibody blade)")
     run.add_argument("case", nargs="?", type=Path, default=DEFAULT_CASE, help="flight case TOML [data/uh60a/c8534/case.toml]")
     run.add_argument("--blade", metavar="FILE", type=Path, default=DEFAULT_BLADE, help="rotor/blade case TOML [data/uh60a/blade.toml]")
-    run.add_argument("--formulation", choices=FORMULATIONS, default="multibody", help="structural formulation [multibody]")
+    run.add_argument("--formulation", choices=FORMULATIONS, default="multibody", help="structural formulation: multibody (Exudyn), fem (full classical FEM), modal (10-mode FEM) [multibody]")
     run.add_argument("--out", metavar="DIR", type=Path, default=Path("results/uh60a_c8534"), help="output folder, replaced whole [results/uh60a_c8534]")
     run.add_argument("--json", metavar="PATH", type=Path, help="also write the JSON summary here [OUT/summary.json only]")
     run.add_argument("--max-revolutions", metavar="N", type=positive_int, default=defaults.max_revolutions,

@@ -96,3 +96,15 @@ def periodic_table(psi_rad, values) -> Callable[[float], float]:
 def damper_force(flight: FlightCase) -> Callable[[float], float]:
     """The flight case's lag-damper force F(psi), tension + [N], vs blade azimuth."""
     return periodic_table(flight.damper.psi_rad, flight.damper.force_N)
+
+
+def ramp_factor(t: float, ramp_s: float) -> float:
+    """Smooth start 0 -> 1 over ``ramp_s`` seconds, (1 - cos(pi t / t_r)) / 2, then 1.
+
+    Every formulation starts its inputs this way. Applying heavy airloads and the full collective
+    as a step at t = 0 to an unconed, untwisted blade makes Newton fail in the first degrees of
+    azimuth (measured on counter 9017).
+    """
+    if ramp_s <= 0.0 or t >= ramp_s:
+        return 1.0
+    return 0.5 * (1.0 - np.cos(np.pi * t / ramp_s))

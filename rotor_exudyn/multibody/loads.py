@@ -23,7 +23,7 @@ from typing import Callable
 
 import numpy as np
 
-from rotor_exudyn.flight.section_loads import SectionAirloads
+from rotor_exudyn.flight.section_loads import SectionAirloads, ramp_factor
 
 GAUSS_POINTS = 3
 
@@ -84,17 +84,6 @@ def nodal_load_map(geometry, sections) -> NodalLoadMap:
     radii = np.clip(radii, sections.r_m[0], sections.r_m[-1])
     qc = np.array([sections.at(r).qc_offset_m for r in radii])
     return NodalLoadMap(radii, weights, qc)
-
-
-def ramp_factor(t: float, ramp_s: float) -> float:
-    """Smooth start 0 -> 1 over ``ramp_s`` seconds, (1 - cos(pi t / t_r)) / 2, then 1.
-
-    Applying heavy airloads and the full collective as a step at t = 0 to an unconed, untwisted
-    blade makes Newton fail in the first degrees of azimuth (measured on counter 9017).
-    """
-    if ramp_s <= 0.0 or t >= ramp_s:
-        return 1.0
-    return 0.5 * (1.0 - np.cos(np.pi * t / ramp_s))
 
 
 def make_pre_step(model, inputs: BladeInputs, load_maps, observer=None, ramp_s: float = 0.0):

@@ -1,0 +1,453 @@
+"""The classical FEM blade as a formulation of the flight pipeline, full or modal.
+
+The seed paper's classical formulation: one blade in the rotating frame, moderate deflection, and
+
+* the equivalent root torsion spring K_c of pitch link and controls, whose base is the control
+  angle theta_c(psi) = theta_0 + theta_1c cos psi + theta_1s sin psi (the formulation's controls,
+  trimmed to the root-pitch targets): the generalised load K_c theta_c(t) on the root pitch;
+* the lag-damper force as a concentrated load F(psi) u_d at the undeformed damper attachment,
+  along the undeformed damper line u_d (blade point to hub point);
+* airloads per unit span at the Gauss points, in the section frame rotated by the current section
+  pitch (follower loads: the HHT load function sees the state). Outboard of the sweep start the
+  FEM's elastic axis is straight while the loads act on the swept one, (r - r_s) tan(Lambda) aft:
+  the normal force there adds the moment f_z times that (negative) offset about the straight axis,
+  as the sweep adds the c.g. offset (``fem.mesh``);
+* the flap and lag damping of ``flight.damping`` on the Gauss points (c_j = c x_j w_j, calibrated
+  on this discretisation's own rigid hinge modes), structural damping on the strain rates,
+  beta K_U(q) q. (``integrate.FullSystem.set_damping``), root dampers;
+* pitch-link load P = K_c (phi_root - theta_c) / a from the control-spring moment and the horn arm.
+
+Full: the nonlinear FEM (``integrate.FullSystem``) about the steady state. Modal: the first n
+coupled modes of the system linearised about the same steady state (``reduction.ModalModel``),
+plus the static correction vectors of the two concentrated inputs, the control moment on the root
+spring and the damper force (``reduction.static_corrections``: 10 modes alone hold 40 % of the
+root-pitch flexibility, and the trimmed controls and pitch-link load came out several times too
+large without them); the modal system keeps the loads' dependence on the state (follower airloads) but its coefficients are
+constant: the rotation of the principal axes with the cyclic pitch is lost, and the comparison with
+the full FEM measures what that costs (docs/fem_formulation.md).
+
+Both start from rest at the steady state under the centrifugal load, the collective control and the
+azimuth-mean of the airloads and damper force, and ramp the periodic part in over
+``ramp_revolutions`` (``flight.section_loads.ramp_factor``).
+"""
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from rotor_exudyn.analysis.blade_loads import BladeLoads
+from rotor_exudyn.fem.assembly import assemble_matrix
+from rotor_exudyn.fem.element import strain_arrays
+from rotor_exudyn.fem.integrate import FullSystem, HhtStepper, IntegrationError
+from rotor_exudyn.fem.loads import concentrated_load, sectional_loads
+from rotor_exudyn.fem.mesh import FIELD, sweep_offset_m
+from rotor_exudyn.fem.model import FemModel, build_model
+from rotor_exudyn.fem.reduction import ModalModel, modal_model
+from rotor_exudyn.fem.static import SteadyState, steady_state
+from rotor_exudyn.flight.damping import distributed_dampers, rigid_hinge_modes
+from rotor_exudyn.flight.section_loads import SectionAirloads, ramp_factor
+from rotor_exudyn.flight.solution import FlightSettings, FormulationFailure
+from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
+from rotor_exudyn.inputs import RotorCase
+from rotor_exudyn.inputs.damping import DampingSpec
+
+# Azimuths over which the steady (mean) airloads are averaged for the steady state.
+MEAN_AZIMUTHS = 72
+# Settling adds stiffness-proportional damping of the settling ratio at this frequency [per rev],
+# as the multibody model does.
+SETTLING_FREQUENCY_PER_REV = 5.0
+
+
+@dataclass(frozen=True)
+class FemSolverSettings:
+    """Discretisation and integration of the FEM formulation.
+
+    modes : None for the full nonlinear FEM, n for the modal FEM with the first n coupled modes
+    elements : element count (None: the blade file's)
+    alpha : HHT parameter in [-1/3, 0]
+    newton_tolerance : Newton residual relative to the step's largest force term; 1e-5 moves the
+        UH-60A loads by 1e-7 relative against 1e-7 and needs 2.4 corrections per step against 3.4
+    """
+
+    modes: int | None = None
+    elements: int | None = None
+    alpha: float = -0.1
+    newton_tolerance: float = 1e-5
+
+
+@dataclass(frozen=True)
+class FemInputs:
+    """What drives the FEM blade: airloads (or None) and the lag-damper force F(psi), tension + [N]."""
+
+    airloads: SectionAirloads | None = None
+    damper_force_N: Callable[[float], float] | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class PointMaps:
+    """Rows of the global DOF vector that give u, v, w and phi at every Gauss point: (P, N) each."""
+
+    u: np.ndarray
+    v: np.ndarray
+    w: np.ndarray
+    phi: np.ndarray
+
+
+def point_maps(model: FemModel) -> PointMaps:
+    """The (P, N) maps from q to the displacements at the Gauss points (``model.points`` order)."""
+    mesh = model.mesh
+    n, g = mesh.gauss_x_m.shape
+    maps = {}
+    for name in ("u", "v", "w", "phi"):
+        rows = np.zeros((n * g, mesh.dof_count))
+        for e in range(n):
+            rows[e * g:(e + 1) * g][:, mesh.element_dofs[e]] = mesh.field_map[e, :, FIELD[name], :]
+        maps[name] = rows
+    return PointMaps(**maps)
+
+
+def span_damping_matrices(model: FemModel) -> tuple[np.ndarray, np.ndarray]:
+    """(C_flap, C_lag) (N, N) of unit damping ratio: the span dampers of ``flight.damping`` on the
+    Gauss points, each calibrated to give its rigid hinge mode 100 % of critical (scale linearly)."""
+    points, root = model.points, model.root
+    hinge = model.mesh.node_x_m[0] if root.kind == "articulated" else 0.0
+    springs = dict(zip(root.spring_dofs.tolist(), root.spring_Nm_per_rad.tolist()))
+    modes = rigid_hinge_modes(points.x_m, points.mass_kg_per_m * points.weight_m, hinge, model.omega_rad_s,
+                              springs.get(model.mesh.node_dof(0, "w_slope"), 0.0),
+                              springs.get(model.mesh.node_dof(0, "v_slope"), 0.0))
+    maps = point_maps(model)
+    # Flap dampers act along the shaft, lag dampers along the hub-fixed tangent y_B.
+    shaft = np.sin(model.precone_rad) * maps.u + np.cos(model.precone_rad) * maps.w
+    matrices = []
+    for rows, frequency in ((shaft, modes.flap_per_rev), (maps.v, modes.lag_per_rev)):
+        c = distributed_dampers(points.x_m, points.weight_m, hinge, modes.inertia_kgm2, frequency, model.omega_rad_s, 1.0)
+        matrices.append((rows.T * c) @ rows)
+    return matrices[0], matrices[1]
+
+
+@dataclass(frozen=True)
+class HarmonicBalanceResult:
+    """The modal FEM's periodic solution in the frequency domain.
+
+    loads : BladeLoads of the periodic response; controls : trimmed control angles (3,) [rad];
+    iterations : fixed-point passes; change : last relative change of the modal coordinates;
+    wall_s : wall time [s]
+    """
+
+    loads: BladeLoads
+    controls: np.ndarray
+    iterations: int
+    change: float
+    wall_s: float
+
+
+class FemFormulation:
+    """The classical FEM blade under ``FemInputs``, marched revolution by revolution (module doc).
+
+    The controls are the control angles theta_c = (theta_0, theta_1c, theta_1s) at the base of the
+    root torsion spring [rad].
+    """
+
+    control_unit = "rad"
+
+    def __init__(self, case: RotorCase, inputs: FemInputs, damping: DampingSpec, settings: FlightSettings,
+                 solver: FemSolverSettings = FemSolverSettings()):
+        if case.rotor.omega_rad_s <= 0.0:
+            raise ValueError("the periodic march needs a rotating rotor (omega_rad_s > 0)")
+        if case.root.control_stiffness_Nm_per_rad <= 0.0 or case.root.pitch_horn_arm_m == 0.0:
+            raise ValueError(f"{case.source}: the FEM flight imposes the controls through the root torsion spring: "
+                             "[root] needs control_stiffness_Nm_per_rad > 0 and a pitch_horn_arm_m")
+        if solver.modes is not None and solver.modes < 1:
+            raise ValueError(f"the modal FEM needs at least one mode, got {solver.modes}")
+        self.name = "fem" if solver.modes is None else "modal"
+        self.case, self.inputs, self.damping, self.settings, self.solver = case, inputs, damping, settings, solver
+        self.model = build_model(case, solver.elements)
+        self.omega = case.rotor.omega_rad_s
+        self.period_s = 2.0 * np.pi / self.omega
+        self.step_s = self.period_s / settings.steps_per_rev
+        self.stations_m = np.asarray(settings.stations_r_over_R) * case.rotor.radius_m
+        self._flap_unit, self._lag_unit = span_damping_matrices(self.model)
+        self._prepare_loads()
+        self.steady: SteadyState | None = None
+        self._stepper: HhtStepper | None = None
+        self._controls = np.zeros(3)
+        self._settling: float | None = None
+        self._revolution = 0
+        self._iterations = 0
+
+    # --- the Formulation protocol ----------------------------------------------------------
+
+    def initial_controls(self, target: TrimTarget) -> np.ndarray:
+        return target.as_array()
+
+    def trim_jacobian(self, loads: BladeLoads) -> np.ndarray:
+        """d(root pitch harmonics)/d(control harmonics) of the spring in series with the bearing
+        (blade torsion and the propeller moment are left to the iteration)."""
+        root = self.case.root
+        return np.eye(3) * root.control_stiffness_Nm_per_rad / (root.control_stiffness_Nm_per_rad + root.pitch_bearing_spring_Nm_per_rad)
+
+    def advance_revolution(self, controls, settling_ratio, on_azimuth=None) -> tuple[BladeLoads, ...]:
+        self._controls = np.asarray(controls, dtype=float).copy()
+        if self._stepper is None:
+            self._start(float(self._controls[0]))
+        if settling_ratio != self._settling or self._revolution == 0:
+            self._stepper.system = self._system(settling_ratio)
+            self._stepper.refresh()
+            self._settling = settling_ratio
+        steps = self.settings.steps_per_rev
+        coordinates, rates, control = [], [], []
+        stepper = self._stepper
+        for j in range(1, steps + 1):
+            try:
+                self._iterations += stepper.step(self.step_s)
+            except (IntegrationError, np.linalg.LinAlgError, ValueError) as failure:
+                t = stepper.t + self.step_s
+                raise FormulationFailure(f"HHT step failed at t = {t:.5f} s, azimuth {np.degrees(self.omega * t) % 360.0:.1f} deg "
+                                         f"(revolution {self._revolution + 1}): {failure}") from failure
+            coordinates.append(stepper.y.copy())
+            rates.append(stepper.v.copy())
+            control.append(self._control_angle(stepper.t))
+            if on_azimuth is not None:
+                on_azimuth(360.0 * j / steps)
+        self._revolution += 1
+        system = stepper.system
+        return (self._blade_loads(system.to_physical(np.array(coordinates)), system.rates_to_physical(np.array(rates)),
+                                  np.array(control)),)
+
+    @property
+    def newton_iterations_per_step(self) -> float:
+        steps = self._revolution * self.settings.steps_per_rev
+        return self._iterations / steps if steps else float("nan")
+
+    # --- model ---------------------------------------------------------------------------------
+
+    def _start(self, collective_rad: float) -> None:
+        """Steady state at the collective under the mean inputs (follower airloads re-evaluated
+        once at the deflected state), then the stepper at rest there."""
+        model = self.model
+        static = self._mean_load(model.rigid_pitch(collective_rad))
+        steady = steady_state(model, collective_rad, static)
+        steady = steady_state(model, collective_rad, self._mean_load(steady.q))
+        self.steady = steady
+        self._collective_0 = collective_rad
+        # The modal system's structural damping: beta K_U at the steady state it is linear about.
+        self._k_strain_steady = assemble_matrix(model.mesh, strain_arrays(model.mesh, steady.q, model.points).stiffness)
+        if self.solver.modes is None:
+            self._full = FullSystem(model, steady)
+        else:
+            corrections = [self._pitch_unit] + ([self._damper_unit] if np.any(self._damper_unit) else [])
+            self._modal = modal_model(model, steady, self.solver.modes, corrections=corrections)
+        self._stepper = HhtStepper(self._system(None), self._load, 0.0, self.solver.alpha, self.solver.newton_tolerance,
+                                   self._load_tangent)
+
+    def structural_damping_factor(self, settling_ratio: float | None) -> float:
+        """beta [s] of the stiffness-proportional damping, the case's plus the settling part."""
+        omega_ref = self.damping.structural_frequency_per_rev * self.omega
+        beta = 2.0 * self.damping.structural_ratio / omega_ref if omega_ref > 0.0 else 0.0
+        if settling_ratio is not None:
+            beta += 2.0 * settling_ratio / (SETTLING_FREQUENCY_PER_REV * self.omega)
+        return beta
+
+    def span_damping(self, settling_ratio: float | None) -> np.ndarray:
+        """The flap and lag span dampers (N, N) for the given settling ratio (None: nominal)."""
+        lag = self.damping.lag_ratio + (settling_ratio or 0.0)
+        return self.damping.flap_ratio * self._flap_unit + lag * self._lag_unit
+
+    def _system(self, settling_ratio: float | None):
+        span = self.span_damping(settling_ratio)
+        beta = self.structural_damping_factor(settling_ratio)
+        if self.solver.modes is None:
+            self._full.set_damping(span, beta)
+            return self._full
+        basis = self._modal.basis
+        extra = basis.T @ (span + beta * self._k_strain_steady) @ basis
+        return dataclasses.replace(self._modal, damping=self._modal.damping + extra)
+
+    # --- loads ---------------------------------------------------------------------------------
+
+    def _prepare_loads(self) -> None:
+        model, case = self.model, self.case
+        x = model.points.x_m
+        self._maps = point_maps(model)
+        qc = np.array([model.mesh.sections.at(r).qc_offset_m for r in x])
+        self._sweep_m = sweep_offset_m(x, case.tip)
+        self._airloads = None if self.inputs.airloads is None else self.inputs.airloads.at_points(x, qc)
+        root = case.root
+        self._damper_unit = np.zeros(model.dof_count)
+        if self.inputs.damper_force_N is not None and root.lag_damper_hub_point_m is not None:
+            beta_p = model.precone_rad
+            # The hub point in the blade frame B (precone: a rotation about -y of the blade axis).
+            e_x, e_z = np.array([np.cos(beta_p), 0.0, np.sin(beta_p)]), np.array([-np.sin(beta_p), 0.0, np.cos(beta_p)])
+            hub_R = np.asarray(root.lag_damper_hub_point_m, dtype=float)
+            hub_B = np.array([e_x @ hub_R, hub_R[1], e_z @ hub_R])
+            blade_B = np.array([root.lag_damper_blade_radius_m, 0.0, 0.0])
+            line = hub_B - blade_B
+            # Tension pulls the blade attachment towards the hub point.
+            self._damper_unit = concentrated_load(model, root.lag_damper_blade_radius_m, tuple(line / np.linalg.norm(line)))
+        self._pitch_unit = np.zeros(model.dof_count)
+        self._pitch_unit[model.root.pitch_dof] = root.control_stiffness_Nm_per_rad
+
+    def _airload_vector(self, psi: float, q: np.ndarray) -> np.ndarray:
+        """Consistent nodal airloads (N,) at azimuth psi on the blade at state q."""
+        return self._airload_vectors(np.array([psi]), q[None, :])[0]
+
+    def _airload_vectors(self, psi: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """Consistent nodal airloads (S, N) at azimuths psi (S,) on states q (S, N), by virtual work
+        (``fem.loads.distributed_loads``, here with the point maps so that S states cost one product)."""
+        if self._airloads is None:
+            return np.zeros((len(psi), self.model.dof_count))
+        return self._nodal_airloads(np.array([self._airloads(a) for a in psi]), q)
+
+    def _nodal_airloads(self, sections: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """(S, N) nodal airloads from section loads (S, 3, P) on states q (S, N)."""
+        f_y, f_z, m_x = sections[:, 0], sections[:, 1], sections[:, 2] + sections[:, 1] * self._sweep_m
+        theta = self.model.points.twist_rad + q @ self._maps.phi.T        # section angle at the points
+        c, s = np.cos(theta), np.sin(theta)
+        weight = self.model.points.weight_m
+        return (weight * (f_y * c - f_z * s)) @ self._maps.v + (weight * (f_y * s + f_z * c)) @ self._maps.w \
+            + (weight * m_x) @ self._maps.phi
+
+    def _load_tangent(self, t: float, q: np.ndarray) -> np.ndarray:
+        """d(load)/dq (N, N): the airloads turn with the section pitch, d f_v / d theta = -f_w and
+        d f_w / d theta = f_v (the rest of the load does not depend on the state)."""
+        if self._airloads is None:
+            return np.zeros((self.model.dof_count, self.model.dof_count))
+        f_y, f_z, _ = self._airloads(self.omega * t)
+        theta = self.model.points.twist_rad + self._maps.phi @ q
+        c, s = np.cos(theta), np.sin(theta)
+        weight = self._ramp(t) * self.model.points.weight_m
+        f_v, f_w = f_y * c - f_z * s, f_y * s + f_z * c
+        return self._maps.v.T @ ((-weight * f_w)[:, None] * self._maps.phi) + self._maps.w.T @ ((weight * f_v)[:, None] * self._maps.phi)
+
+    def _damper(self, psi: float) -> float:
+        return 0.0 if self.inputs.damper_force_N is None else float(self.inputs.damper_force_N(psi))
+
+    def _mean_load(self, q: np.ndarray) -> np.ndarray:
+        """Azimuth mean of airloads (at state q) and damper force, (N,)."""
+        azimuths = 2.0 * np.pi * np.arange(MEAN_AZIMUTHS) / MEAN_AZIMUTHS
+        return np.mean([self._airload_vector(psi, q) + self._damper(psi) * self._damper_unit for psi in azimuths], axis=0)
+
+    def _ramp(self, t: float) -> float:
+        return ramp_factor(t, self.settings.ramp_revolutions * self.period_s)
+
+    def _control_angle(self, t: float) -> float:
+        """theta_c(t) [rad]: the collective of the steady state, the rest ramped in."""
+        psi = self.omega * t
+        theta_0, theta_1c, theta_1s = self._controls
+        target = theta_0 + theta_1c * np.cos(psi) + theta_1s * np.sin(psi)
+        return self._collective_0 + self._ramp(t) * (target - self._collective_0)
+
+    def _load(self, t: float, q: np.ndarray) -> np.ndarray:
+        """Full nodal load (N,) at time t and state q (module doc)."""
+        psi = self.omega * t
+        static = self.steady.static_load
+        periodic = self._airload_vector(psi, q) + self._damper(psi) * self._damper_unit
+        control = (self._control_angle(t) - self._collective_0) * self._pitch_unit
+        return static + self._ramp(t) * (periodic - static) + control
+
+    # --- periodic solution in the frequency domain (modal) -------------------------------------
+
+    def harmonic_balance(self, target: TrimTarget, harmonics: int = 10, tolerance: float = 1e-9,
+                         max_iterations: int = 50) -> "HarmonicBalanceResult":
+        """The trimmed periodic response of the modal system, harmonics 0..``harmonics``.
+
+        With eta(psi) = sum_n eta_n exp(i n psi), each harmonic solves
+        (-(n Omega)^2 M + i n Omega C + K) eta_n = F_n, F_n the harmonics of Phi^T (f(psi, q) - f_0)
+        sampled at the march's azimuths. The airloads follow the section pitch, so F depends on
+        eta: a fixed-point iteration, with a trim step on the root-pitch harmonics after each pass,
+        until the largest change of eta, relative to its size, is below ``tolerance``.
+        """
+        if self.solver.modes is None:
+            raise ValueError("the harmonic balance is for the modal FEM (FemSolverSettings(modes=n))")
+        steps = self.settings.steps_per_rev
+        if 2 * harmonics >= steps:
+            raise ValueError(f"{harmonics} harmonics need more than {2 * harmonics} samples per revolution, got {steps}")
+        start = time.perf_counter()
+        self._controls = target.as_array().copy()
+        if self._stepper is None:
+            self._start(float(self._controls[0]))
+        system = self._system(None)
+        psi = 2.0 * np.pi * np.arange(steps) / steps
+        orders = np.arange(harmonics + 1)
+        w = orders * self.omega
+        operators = [np.linalg.inv(-wn**2 * system.mass + 1j * wn * system.damping + system.stiffness) for wn in w]
+        eta = np.zeros((steps, system.size))
+        damper = np.array([self._damper(a) for a in psi])
+        sections = None if self._airloads is None else np.array([self._airloads(a) for a in psi])
+        change = np.inf
+        for iteration in range(1, max_iterations + 1):
+            q = system.to_physical(eta)
+            theta = self._periodic_control(psi)
+            airloads = 0.0 if sections is None else self._nodal_airloads(sections, q)
+            loads = (airloads + damper[:, None] * self._damper_unit
+                     + (theta - self._collective_0)[:, None] * self._pitch_unit)
+            forcing = np.fft.rfft(loads - system.static_load, axis=0)[: harmonics + 1] @ system.basis
+            coefficients = np.array([op @ f for op, f in zip(operators, forcing)])
+            spectrum = np.zeros((steps // 2 + 1, system.size), dtype=complex)
+            spectrum[: harmonics + 1] = coefficients
+            updated = np.fft.irfft(spectrum, n=steps, axis=0)
+            change = float(np.abs(updated - eta).max() / max(np.abs(updated).max(), 1e-300))
+            eta = updated
+            achieved = pitch_harmonics(system.to_physical(eta)[:, self.model.root.pitch_dof])
+            error = target.as_array() - achieved
+            trimmed = bool(np.all(np.abs(error) < self.settings.trim_tolerance_rad * 1e-3))
+            if change < tolerance and trimmed:
+                break
+            self._controls = self._controls + np.linalg.solve(self.trim_jacobian(None), error)
+        rates = np.fft.irfft(np.pad(1j * w[:, None] * coefficients, ((0, steps // 2 - harmonics), (0, 0))), n=steps, axis=0)
+        q, q_dot = system.to_physical(eta), system.rates_to_physical(rates)
+        loads = self._loads_on_grid(q, q_dot, self._periodic_control(psi))
+        return HarmonicBalanceResult(loads, self._controls.copy(), iteration, change, time.perf_counter() - start)
+
+    def _periodic_control(self, psi: np.ndarray) -> np.ndarray:
+        theta_0, theta_1c, theta_1s = self._controls
+        return theta_0 + theta_1c * np.cos(psi) + theta_1s * np.sin(psi)
+
+    # --- outputs -------------------------------------------------------------------------------
+
+    def _section_moments(self, q: np.ndarray):
+        """Station moments of the states q (nt, N). The modal FEM takes them linearised about the
+        steady state, M(q_0) + dM/dq (q - q_0) (a central difference along q - q_0, exact to
+        1e-8 relative): its state is a linear perturbation, and the nonlinear curvature formula
+        would turn the flap curvature of the steady section axes through the cyclic pitch into
+        chord curvature times the ten times stiffer EI_lag (on counter 8534, a 0.8 R chord moment
+        six times the full FEM's)."""
+        if self.solver.modes is None:
+            return sectional_loads(self.model, q, self.stations_m)
+        q_0 = self.steady.q
+        step = 1e-4
+        ahead = sectional_loads(self.model, q_0 + step * (q - q_0), self.stations_m)
+        behind = sectional_loads(self.model, q_0 - step * (q - q_0), self.stations_m)
+        centre = sectional_loads(self.model, q_0, self.stations_m)
+        linear = {name: getattr(centre, name) + (getattr(ahead, name) - getattr(behind, name)) / (2.0 * step)
+                  for name in ("axial_N", "flap_moment_Nm", "chord_moment_Nm", "torsion_Nm")}
+        return dataclasses.replace(centre, **linear)
+
+    def _blade_loads(self, q: np.ndarray, q_dot: np.ndarray, control_rad: np.ndarray) -> BladeLoads:
+        """``BladeLoads`` from the states of the revolution's steps t_k + h .. t_k + T."""
+        steps = self.settings.steps_per_rev
+        order = np.argsort(np.arange(1, steps + 1) % steps, kind="stable")
+        return self._loads_on_grid(q[order], q_dot[order], control_rad[order])
+
+    def _loads_on_grid(self, q: np.ndarray, q_dot: np.ndarray, control_rad: np.ndarray) -> BladeLoads:
+        """``BladeLoads`` from states at psi_k = 2 pi k / steps, k = 0 .. steps - 1."""
+        model, root = self.model, self.model.root
+        steps = self.settings.steps_per_rev
+        phi_root = q[:, root.pitch_dof]
+        # The section moments include the viscous part of the structural damping, beta times the
+        # rate of the elastic part, as the multibody model's do.
+        beta = self.structural_damping_factor(self._settling)
+        moments = self._section_moments(q + beta * q_dot)
+        mesh = model.mesh
+        return BladeLoads(
+            psi_rad=2.0 * np.pi * np.arange(steps) / steps,
+            root_flap_rad=q[:, mesh.node_dof(0, "w_slope")], root_lag_rad=-q[:, mesh.node_dof(0, "v_slope")],
+            root_pitch_rad=phi_root,
+            pitch_link_N=root.control_stiffness_Nm_per_rad * (phi_root - control_rad) / root.pitch_horn_arm_m,
+            station_r_over_R=np.asarray(self.settings.stations_r_over_R, dtype=float),
+            flap_moment_Nm=moments.flap_moment_Nm.T, chord_moment_Nm=moments.chord_moment_Nm.T, torsion_Nm=moments.torsion_Nm.T,
+        )
