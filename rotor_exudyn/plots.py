@@ -285,6 +285,59 @@ def write_blade_load_plots(loads, title: str, folder: Path) -> list[Path]:
     return paths
 
 
+# --- formulation comparison (paper Fig. 13) -------------------------------------------------------
+
+COMPARISON_LABELS = {**MOMENT_KINDS, "pitch_link_N": "pitch-link load"}
+
+
+def plot_comparison(loads: dict, quantity: str, title: str, harmonic_orders=(1, 2, 3, 4, 5)) -> Figure:
+    """Every formulation's waveform (steady removed) and 1-5/rev amplitudes side by side, one row
+    per station (the pitch-link load: one row). ``loads`` maps formulation name -> BladeLoads."""
+    from rotor_exudyn.analysis.comparison import load_signals
+    from rotor_exudyn.analysis.harmonics import harmonics
+
+    names = list(loads)
+    signals = {name: [(r, s) for q, r, s in load_signals(result) if q == quantity] for name, result in loads.items()}
+    stations = [r for r, _ in signals[names[0]]]
+    unit = "N" if quantity == "pitch_link_N" else "N m"
+    fig = _figure((11, 2.3 * len(stations) + 0.8))
+    axes = np.atleast_2d(fig.subplots(len(stations), 2, squeeze=False))
+    width = 0.8 / len(names)
+    for row, (wave_ax, bar_ax) in enumerate(axes):
+        for k, name in enumerate(names):
+            result = loads[name]
+            samples = signals[name][row][1]
+            line, = wave_ax.plot(np.degrees(result.psi_rad), samples - samples.mean(), lw=1.2, label=name)
+            amplitude = harmonics(samples, max(harmonic_orders)).amplitude[list(harmonic_orders)]
+            bar_ax.bar(np.array(harmonic_orders) + (k - (len(names) - 1) / 2) * width, amplitude, width,
+                       color=line.get_color(), label=name)
+        where = "" if stations[row] is None else f"{100 * stations[row]:.1f} % R, "
+        wave_ax.set_ylabel(f"{where}steady removed [{unit}]", fontsize=8)
+        bar_ax.set_ylabel(f"amplitude [{unit}]", fontsize=8)
+        wave_ax.set_xticks(range(0, 361, 90))
+        bar_ax.set_xticks(harmonic_orders)
+        wave_ax.grid(alpha=0.3)
+        bar_ax.grid(alpha=0.3, axis="y")
+    axes[-1, 0].set_xlabel("azimuth psi [deg]")
+    axes[-1, 1].set_xlabel("harmonic [per rev]")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside upper right", ncols=len(names), fontsize=8)
+    fig.suptitle(f"{title}\n{COMPARISON_LABELS[quantity]}: waveforms and 1-5/rev harmonics", fontsize=9)
+    return fig
+
+
+def write_comparison_plots(loads: dict, title: str, folder: Path) -> list[Path]:
+    """One comparison figure per quantity as PNG in ``folder``."""
+    from rotor_exudyn.analysis.comparison import QUANTITIES
+
+    paths = []
+    for quantity in QUANTITIES:
+        path = folder / f"compare_{quantity.removesuffix('_Nm').removesuffix('_N')}.png"
+        plot_comparison(loads, quantity, title).savefig(path, dpi=100)
+        paths.append(path)
+    return paths
+
+
 # --- sweeps --------------------------------------------------------------------------------------
 
 SWEEP_OUTPUT_LABELS = {

@@ -79,3 +79,45 @@ def test_run_uses_the_damping_of_the_flight_case_it_is_given(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["damping"]["flap_ratio"] == 0.02 and summary["damping"]["lag_ratio"] == 0.05
     assert json.loads((out / "run_info.json").read_text())["flight_case_file"] == str(case.resolve())
+
+
+def test_run_writes_the_same_outputs_for_the_fem_formulations(tmp_path):
+    names = {}
+    for formulation in ("modal", "fem"):
+        out = tmp_path / formulation
+        assert main(["run", "--formulation", formulation, "--out", str(out), "--max-revolutions", "1"]) == 4
+        summary = json.loads((out / "summary.json").read_text())
+        assert summary["formulation"].startswith({"modal": "modal FEM", "fem": "full FEM"}[formulation])
+        assert summary["trim_controls"]["unit"] == "rad"
+        names[formulation] = sorted(p.name for p in out.iterdir())
+    assert names["modal"] == names["fem"]
+    assert set(names["fem"]) >= {"summary.json", "waveforms.csv", "harmonics.csv", "steady.csv", "pitch_link.png"}
+
+
+def test_compare_writes_the_documented_json_tables_and_figures(tmp_path, capsys):
+    out = tmp_path / "compare"
+    status = main(["compare", "--formulations", "multibody,modal", "--out", str(out), "--max-revolutions", "2",
+                   "--json", str(tmp_path / "compare.json")])
+    assert status == 4   # two revolutions cannot converge
+    document = json.loads((tmp_path / "compare.json").read_text())
+    assert document == json.loads((out / "compare.json").read_text())
+    assert set(document) >= {"case", "formulations", "differences"}
+    assert set(document["formulations"]) == {"multibody", "modal"}
+    for entry in document["formulations"].values():
+        assert set(entry) >= {"wall_s", "revolutions", "converged"} and entry["converged"] is False
+    quantities = {row["quantity"] for row in document["differences"]}
+    assert quantities == {"flap_moment_Nm", "chord_moment_Nm", "torsion_Nm", "pitch_link_N"}
+    assert {row["formulation"] for row in document["differences"]} == {"modal"}
+    assert all(len(row["harmonics_rel"]) == 5 for row in document["differences"])
+    # 9 stations x 3 moments + the pitch link
+    assert len(document["differences"]) == 28
+    for name in ("compare_flap_moment.png", "compare_pitch_link.png", "compare_torsion_Nm.csv", "comparison.md",
+                 "multibody/summary.json", "modal/summary.json"):
+        assert (out / name).exists(), name
+    header = (out / "compare_flap_moment_Nm.csv").read_text().splitlines()[2]
+    assert header.startswith("station_r_over_R,formulation,peak_to_peak_Nm,A1_Nm")
+
+
+def test_compare_rejects_an_unknown_formulation(tmp_path, capsys):
+    assert main(["compare", "--formulations", "multibody,beam", "--out", str(tmp_path / "x")]) == 2
+    assert "--formulations" in capsys.readouterr().err

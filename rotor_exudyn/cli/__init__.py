@@ -10,11 +10,11 @@ import argparse
 import sys
 from importlib.metadata import version
 
-from rotor_exudyn.cli import airloads, fem, run, swashplate, sweep, validate
+from rotor_exudyn.cli import airloads, compare, fem, run, swashplate, sweep, validate
 from rotor_exudyn.cli.common import EXIT_INPUT, EXIT_INTERRUPTED, UsageError
 from rotor_exudyn.inputs import CaseError
 
-COMMAND_GROUPS = (validate, run, sweep, swashplate, airloads, fem)
+COMMAND_GROUPS = (validate, run, compare, sweep, swashplate, airloads, fem)
 
 
 def build_parser() -> argparse.ArgumentParser:
