@@ -160,3 +160,20 @@ def test_the_shipped_property_table_is_the_conversion_of_the_shipped_sources(tmp
     finally:
         sys.argv = argv
     assert out.read_bytes() == (ROOT / "data" / "uh60a" / "blade_properties.csv").read_bytes()
+
+
+def test_the_root_hardware_estimate_adds_the_shell_inertia_of_the_tabulated_mass():
+    """The geometric estimate (data/uh60a/README.md) adds m k^2 - I_table over 0.386-0.818 m,
+    k^2 = (a^2 + b^2) / 2 of the stated shell: 47.92 kg/m x (0.13175^2 + 0.02503^2) / 2 over 0.432 m
+    minus the table's own 0.021-0.082 kg m there, about 0.172 kg m^2."""
+    from rotor_exudyn.validation.uh60a_torsion import ROOT_HARDWARE, with_root_hardware
+
+    estimate = ROOT_HARDWARE[0]
+    assert estimate.gyration_m == pytest.approx(np.sqrt((0.527**2 / 16 + (0.095 * 0.527 / 2) ** 2) / 2), rel=1e-12)
+    case = load_case(CASE)
+    _, added = with_root_hardware(case, estimate)
+    s = case.blade.sections
+    r = np.linspace(0.386, estimate.end_m, 20001)    # the 47.92 kg/m plateau, outside the horn lump's ramp
+    expected = np.trapezoid(np.interp(r, s.r_m, s.mass_kg_per_m) * estimate.gyration_m**2 - np.interp(r, s.r_m, s.I_polar_kgm), r)
+    # the table's piecewise-linear ramps at the two ends add about half a mm of m k^2, 2e-4 kg m^2 (measured 2.1e-4)
+    assert added == pytest.approx(expected, abs=3e-4)

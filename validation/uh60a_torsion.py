@@ -30,6 +30,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -190,13 +191,77 @@ def fem_sensitivities(case: RotorCase) -> dict[str, tuple[float, float]]:
     return out
 
 
+@dataclass(frozen=True)
+class RootHardwareEstimate:
+    """Pitch inertia of the root hardware (cuff, horn fitting, damper bracket) from its geometry.
+
+    The property table carries the hardware's mass (Davis 1981: 47.92 kg/m from the hinge, 0.381 m,
+    to 0.818 m, where Yeo's blade data begin) but almost none of its pitch inertia (0.021-0.082 kg m:
+    radii of gyration of 21-41 mm). Assumed: that mass lies on a thin-walled elliptical shell about
+    the pitch axis, semi-axes a (chordwise) and b (thickness), polar radius of gyration
+    k^2 = (a^2 + b^2) / 2. The dimensions come from the blade's own envelope: chord c = 0.527 m
+    (20.76 in, Davis 1981) and thickness t = 0.095 c (SC1095, as for the I_flap/I_lag split):
+    ``estimate`` a shell round the spar, a = c/4, b = t/2; ``bound`` a shell as wide as the blade,
+    a = c/2, b = t/2 (no root fitting is wider than the blade it carries).
+    """
+
+    name: str
+    semi_chord_m: float
+    semi_thickness_m: float
+    start_m: float = 0.3855     # outboard of the hinge/horn lump (Davis's 3.5 kg horn, already in the table)
+    end_m: float = 0.8176       # the last Davis root station
+
+    @property
+    def gyration_m(self) -> float:
+        return float(np.sqrt((self.semi_chord_m**2 + self.semi_thickness_m**2) / 2.0))
+
+
+CHORD_M, THICKNESS_RATIO = 0.527, 0.095
+ROOT_HARDWARE = (
+    RootHardwareEstimate("estimate: shell round the spar (a = c/4)", CHORD_M / 4, THICKNESS_RATIO * CHORD_M / 2),
+    RootHardwareEstimate("bound: shell as wide as the blade (a = c/2)", CHORD_M / 2, THICKNESS_RATIO * CHORD_M / 2),
+)
+
+
+def with_root_hardware(case: RotorCase, estimate: RootHardwareEstimate) -> tuple[RotorCase, float]:
+    """The case with I_polar = m k^2 (+ m cg^2) between the estimate's radii, and the pitch inertia added [kg m^2]."""
+    s = case.blade.sections
+    r, ip, m, cg = (np.asarray(v) for v in (s.r_m, s.I_polar_kgm, s.mass_kg_per_m, s.cg_offset_m))
+    region = (r > estimate.start_m) & (r < estimate.end_m)
+    updated = np.where(region, np.maximum(ip, m * estimate.gyration_m**2 + m * cg**2), ip)
+    added = float(np.trapezoid(updated - ip, r))
+    return _with(case, I_polar_kgm=updated), added
+
+
+def root_hardware_modes(case: RotorCase) -> dict:
+    """All ten FEM modes [/rev, type] of the table and of each root-hardware estimate."""
+    from rotor_exudyn.fem import build_model, modes, steady_state
+
+    def ten(variant):
+        model = build_model(variant)
+        result = modes(model, steady_state(model, COLLECTIVE_DEG * DEG), 10)
+        return [(round(float(p), 3), t) for p, t in zip(result.per_rev, result.types)]
+
+    out = {"table": {"added_kgm2": 0.0, "gyration_m": None, "modes": ten(case)}}
+    for estimate in ROOT_HARDWARE:
+        variant, added = with_root_hardware(case, estimate)
+        out[estimate.name] = {"added_kgm2": added, "gyration_m": estimate.gyration_m, "modes": ten(variant)}
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--case", type=Path, default=DEFAULT_CASE)
     parser.add_argument("--json", type=Path)
     parser.add_argument("--no-fem", action="store_true", help="skip the FEM sensitivities")
+    parser.add_argument("--root-hardware", action="store_true", help="only the root-hardware pitch-inertia estimate")
     args = parser.parse_args(argv)
     case = load_case(args.case)
+    if args.root_hardware:
+        for name, entry in root_hardware_modes(case).items():
+            print(f"{name}: +{entry['added_kgm2']:.3f} kg m^2 pitch inertia; modes [/rev]: "
+                  + ", ".join(f"{p:.3f} {t}" for p, t in entry["modes"]))
+        return 0
     s, tip, omega = case.blade.sections, case.tip, case.rotor.omega_rad_s
     k_c = case.root.control_stiffness_Nm_per_rad
     theta = COLLECTIVE_DEG * DEG
