@@ -173,15 +173,16 @@ def test_pretwist_and_collective_are_stress_free(tmp_path):
 
 
 def test_the_residual_path_gives_the_tangent_path_force_and_strain_rate():
-    """``restoring_force`` (first-order jets, complex-step strain rate) against the second-order
-    evaluation: the same restoring force, and K_U(q) q. from the assembled strain tangent."""
+    """``restoring_force`` (closed-form gradients) against the jets' second-order evaluation: the
+    same restoring force, and K_U(q) q. from the assembled strain tangent, to round-off; with precone."""
     from rotor_exudyn.fem import build_model, steady_state
     from rotor_exudyn.fem.model import restoring_and_strain_tangent, restoring_force
     from rotor_exudyn.inputs import load_case
 
-    model = build_model(load_case(Path(__file__).resolve().parent.parent / "data" / "uh60a" / "blade.toml"))
+    model = dataclasses.replace(build_model(load_case(Path(__file__).resolve().parent.parent / "data" / "uh60a" / "blade.toml")),
+                                precone_rad=0.04)
     rng = np.random.default_rng(3)
-    q = steady_state(model, np.radians(12.0)).q + 1e-3 * rng.standard_normal(model.dof_count)
+    q = steady_state(model, np.radians(12.0)).q + 1e-2 * rng.standard_normal(model.dof_count)
     q_dot = rng.standard_normal(model.dof_count)
     restoring, _, k_strain = restoring_and_strain_tangent(model, q)
     residual, strain_rate = restoring_force(model, q, q_dot)

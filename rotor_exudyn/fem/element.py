@@ -21,6 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse
 
 from rotor_exudyn.fem import energy
 from rotor_exudyn.fem.jet import Jet
@@ -28,7 +29,6 @@ from rotor_exudyn.fem.mesh import FIELD, BladeMesh
 
 STRAIN_FIELDS = [FIELD[name] for name in ("du", "dv", "dw", "ddv", "ddw", "phi", "dphi")]
 KINEMATIC_FIELDS = [FIELD[name] for name in ("u", "v", "w", "dv", "dw", "phi")]
-COMPLEX_STEP = 1e-30   # complex-step size relative to the largest field rate
 
 
 @dataclass(frozen=True)
@@ -119,32 +119,14 @@ def centrifugal_arrays(mesh: BladeMesh, q: np.ndarray, props: energy.PointProper
     return _to_elements(mesh, KINEMATIC_FIELDS, props.weight_m, density.grad, -density.hess)
 
 
-def centrifugal_force(mesh: BladeMesh, q: np.ndarray, props: energy.PointProperties,
-                      omega_rad_s: float, precone_rad: float) -> np.ndarray:
-    """f_cf (n, 15) per element at state q, from first-order jets (no tangent)."""
-    z = gauss_fields(mesh, q)[:, KINEMATIC_FIELDS]
-    density = energy.centrifugal_potential_density(*Jet.variables(z, second_order=False), props, omega_rad_s, precone_rad)
-    grad = (props.weight_m[:, None] * density.grad).reshape(*mesh.gauss_x_m.shape, len(KINEMATIC_FIELDS))
-    return np.einsum("egfk,egf->ek", mesh.field_map[:, :, KINEMATIC_FIELDS, :], grad)
-
-
-def strain_force_and_rate(mesh: BladeMesh, q: np.ndarray, q_dot: np.ndarray,
-                          props: energy.PointProperties) -> tuple[np.ndarray, np.ndarray]:
-    """(dU/dq_e, K_U(q) q._e) per element (n, 15), without forming the element matrices: the
-    strain force and its rate along q. (what strain-rate damping scales)."""
-    # Complex step: the gradient of U' at z + i eps z. is grad U'(z) + i eps H(z) z. + O(eps^2),
-    # exact in floating point for eps far below sqrt(machine epsilon) relative to z.
-    z = gauss_fields(mesh, q)[:, STRAIN_FIELDS]
-    z_dot = gauss_fields(mesh, q_dot)[:, STRAIN_FIELDS]
-    scale = max(float(np.abs(z_dot).max()), 1e-300)
-    eps = COMPLEX_STEP / scale
-    density = energy.strain_energy_density(*Jet.variables(z + 1j * eps * z_dot, second_order=False), props)
-    shape = (*mesh.gauss_x_m.shape, len(STRAIN_FIELDS))
-    weight = props.weight_m[:, None]
-    b = mesh.field_map[:, :, STRAIN_FIELDS, :]
-    force = np.einsum("egfk,egf->ek", b, (weight * density.grad.real).reshape(shape))
-    rate = np.einsum("egfk,egf->ek", b, (weight * density.grad.imag / eps).reshape(shape))
-    return force, rate
+def point_field_matrix(mesh: BladeMesh, fields: list[int]) -> scipy.sparse.csr_matrix:
+    """(P k, N) sparse matrix taking q to the k ``fields`` at every Gauss point, point-major
+    (row p k + j is field j at point p, points in ``point_properties`` order); 15 entries a row."""
+    n, g = mesh.gauss_x_m.shape
+    out = np.zeros((n, g, len(fields), mesh.dof_count))
+    for e in range(n):
+        out[e][:, :, mesh.element_dofs[e]] = mesh.field_map[e][:, fields, :]
+    return scipy.sparse.csr_matrix(out.reshape(n * g * len(fields), mesh.dof_count))
 
 
 def kinetic_energy(mesh: BladeMesh, q: np.ndarray, q_dot: np.ndarray, props: energy.PointProperties,

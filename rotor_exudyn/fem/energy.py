@@ -141,3 +141,92 @@ def centrifugal_potential_density(u, v, w, dv, dw, phi, p: PointProperties, omeg
     translation = 0.5 * p.mass_kg_per_m * ((py * om_z).square() + (px * om_z - pz * om_x).square() + (py * om_x).square())
     spin = [axis[0] * om_x + axis[2] * om_z for axis in (e_x, e_y, e_z)]
     return translation + 0.5 * (p.J_polar_kgm * spin[0].square() + p.J_flap_kgm * spin[1].square() + p.J_lag_kgm * spin[2].square())
+
+
+# --- closed-form gradients for the residual path -------------------------------------------------
+#
+# The jets above are the single definition of the energies and give every tangent. Residual
+# evaluations, several per time step, need only the gradients (and the strain rate); written out
+# here by hand they cost a few dozen array operations instead of a few hundred jet operations.
+# tests/test_fem_element.py checks them against the jets to round-off.
+
+def strain_energy_gradient(z: np.ndarray, z_dot: np.ndarray, p: PointProperties) -> tuple[np.ndarray, np.ndarray]:
+    """(dU'/dz, d2U'/dz2 z.) at every point, each (P, 7), for z = (u', v', w', v'', w'', phi, phi').
+
+    With the stress resultants of the strain measures of ``strain_energy_density``, N = EA a
+    (a = eps - e_A k_chord), M_c = EI_lag k_chord - e_A N, M_f = EI_flap k_flap, T = GJ k_tors:
+    dU'/dz = N grad eps + M_c grad k_chord + M_f grad k_flap + T grad k_tors, and the strain rate
+    d2U'/dz2 z. is its time derivative along z. (product rule, the measures' rates g. = grad g . z.).
+    """
+    du, dv, dw, ddv, ddw, phi, dphi = z.T
+    du_t, dv_t, dw_t, ddv_t, ddw_t, phi_t, dphi_t = z_dot.T
+    theta = phi + p.twist_rad
+    c, s = np.cos(theta), np.sin(theta)
+    k_chord = ddv * c + ddw * s
+    k_flap = ddw * c - ddv * s
+    k_tors = dphi + ddv * dw
+    e_a = p.tc_offset_m
+    normal = p.EA_N * (du + 0.5 * (du * du + dv * dv + dw * dw) - e_a * k_chord)
+    chord = p.EI_lag_Nm2 * k_chord - e_a * normal
+    flap = p.EI_flap_Nm2 * k_flap
+    torsion = p.GJ_Nm2 * k_tors
+    gradient = np.empty_like(z)
+    gradient[:, 0] = normal * (1.0 + du)
+    gradient[:, 1] = normal * dv
+    gradient[:, 2] = normal * dw + torsion * ddv
+    gradient[:, 3] = chord * c - flap * s + torsion * dw
+    gradient[:, 4] = chord * s + flap * c
+    gradient[:, 5] = chord * k_flap - flap * k_chord
+    gradient[:, 6] = torsion
+    # rates along z.
+    c_t, s_t = -s * phi_t, c * phi_t
+    k_chord_t = c * ddv_t + s * ddw_t + k_flap * phi_t
+    k_flap_t = c * ddw_t - s * ddv_t - k_chord * phi_t
+    normal_t = p.EA_N * ((1.0 + du) * du_t + dv * dv_t + dw * dw_t - e_a * k_chord_t)
+    chord_t = p.EI_lag_Nm2 * k_chord_t - e_a * normal_t
+    flap_t = p.EI_flap_Nm2 * k_flap_t
+    torsion_t = p.GJ_Nm2 * (dphi_t + ddv_t * dw + ddv * dw_t)
+    rate = np.empty_like(z)
+    rate[:, 0] = normal_t * (1.0 + du) + normal * du_t
+    rate[:, 1] = normal_t * dv + normal * dv_t
+    rate[:, 2] = normal_t * dw + normal * dw_t + torsion_t * ddv + torsion * ddv_t
+    rate[:, 3] = chord_t * c + chord * c_t - flap_t * s - flap * s_t + torsion_t * dw + torsion * dw_t
+    rate[:, 4] = chord_t * s + chord * s_t + flap_t * c + flap * c_t
+    rate[:, 5] = chord_t * k_flap + chord * k_flap_t - flap_t * k_chord - flap * k_chord_t
+    rate[:, 6] = torsion_t
+    return gradient, rate
+
+
+def centrifugal_potential_gradient(z: np.ndarray, p: PointProperties, omega_rad_s: float, precone_rad: float) -> np.ndarray:
+    """dT_0'/dz (P, 6) of ``centrifugal_potential_density`` for z = (u, v, w, v', w', phi).
+
+    Translation m/2 [Omega^2 p_y^2 + (om_z p_x - om_x p_z)^2] through the c.g. position p(z), and
+    rotation 1/2 sum J_i spin_i^2, spin_i = e_i . Omega in the section axes.
+    """
+    u, v, w, dv, dw, phi = z.T
+    theta = phi + p.twist_rad
+    c, s = np.cos(theta), np.sin(theta)
+    om_x, om_z = omega_rad_s * np.sin(precone_rad), omega_rad_s * np.cos(precone_rad)
+    eta, m = p.cg_offset_m, p.mass_kg_per_m
+    half_dv2, half_dw2 = 0.5 * dv * dv, 0.5 * dw * dw
+    px = u + p.x_m - eta * (dv * c + dw * s)
+    py = v + eta * (c - half_dv2 * c - dv * dw * s)
+    pz = w + eta * (s - half_dw2 * s)
+    f_x = m * om_z * (om_z * px - om_x * pz)          # dT/dp_x
+    f_y = m * (om_x**2 + om_z**2) * py                # dT/dp_y
+    f_z = -m * om_x * (om_z * px - om_x * pz)         # dT/dp_z
+    spin_x = p.J_polar_kgm * ((1.0 - half_dv2 - half_dw2) * om_x + dw * om_z)
+    spin_y = p.J_flap_kgm * (-(dv * c + dw * s) * om_x + (s - half_dw2 * s) * om_z)
+    spin_z = p.J_lag_kgm * ((dv * s - dw * c) * om_x + (c - half_dw2 * c) * om_z)
+    gradient = np.empty_like(z)
+    gradient[:, 0] = f_x
+    gradient[:, 1] = f_y
+    gradient[:, 2] = f_z
+    gradient[:, 3] = (-eta * (c * f_x + (dv * c + dw * s) * f_y) - spin_x * dv * om_x - spin_y * c * om_x
+                      + spin_z * s * om_x)
+    gradient[:, 4] = (-eta * (s * f_x + dv * s * f_y + dw * s * f_z) + spin_x * (om_z - dw * om_x)
+                      - spin_y * s * (om_x + dw * om_z) - spin_z * c * (om_x + dw * om_z))
+    gradient[:, 5] = (eta * ((dv * s - dw * c) * f_x + (half_dv2 * s - s - dv * dw * c) * f_y + (c - half_dw2 * c) * f_z)
+                      + spin_y * ((dv * s - dw * c) * om_x + (c - half_dw2 * c) * om_z)
+                      + spin_z * ((dv * c + dw * s) * om_x + (half_dw2 * s - s) * om_z))
+    return gradient

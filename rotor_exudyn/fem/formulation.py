@@ -129,6 +129,40 @@ def span_damping_matrices(model: FemModel) -> tuple[np.ndarray, np.ndarray]:
     return matrices[0], matrices[1]
 
 
+@dataclass(frozen=True, eq=False)
+class ModalLoads:
+    """The formulation's loads projected on a modal basis Phi (N, n), for the modal FEM's steps.
+
+    v, w, phi : (P, n) Phi's lag, flap and pitch displacements at the Gauss points
+    theta_0 : (P,) section angle of the steady state; damper, pitch, static : (n,) Phi^T of the unit
+    damper load, the unit control load (K_c on the root pitch) and the steady state's static load
+    """
+
+    v: np.ndarray
+    w: np.ndarray
+    phi: np.ndarray
+    theta_0: np.ndarray
+    damper: np.ndarray
+    pitch: np.ndarray
+    static: np.ndarray
+
+    @classmethod
+    def of(cls, modal: ModalModel, maps: "PointMaps", twist_rad: np.ndarray, damper_unit: np.ndarray,
+           pitch_unit: np.ndarray) -> "ModalLoads":
+        basis = modal.basis
+        return cls(v=maps.v @ basis, w=maps.w @ basis, phi=maps.phi @ basis, theta_0=twist_rad + maps.phi @ modal.q_steady,
+                   damper=basis.T @ damper_unit, pitch=basis.T @ pitch_unit, static=basis.T @ modal.static_load)
+
+    def airloads(self, sections: np.ndarray, eta: np.ndarray, sweep_m: np.ndarray, weight_m: np.ndarray) -> np.ndarray:
+        """Phi^T of the nodal airloads (S, n) of section loads (S, 3, P) on the states eta (S, n)
+        (``FemFormulation._nodal_airloads``, projected)."""
+        f_y, f_z = sections[:, 0], sections[:, 1]
+        m_x = sections[:, 2] + f_z * sweep_m
+        theta = self.theta_0 + eta @ self.phi.T
+        c, s = np.cos(theta), np.sin(theta)
+        return (weight_m * (f_y * c - f_z * s)) @ self.v + (weight_m * (f_y * s + f_z * c)) @ self.w + (weight_m * m_x) @ self.phi
+
+
 @dataclass(frozen=True)
 class HarmonicBalanceResult:
     """The modal FEM's periodic solution in the frequency domain.
@@ -238,11 +272,14 @@ class FemFormulation:
         self._k_strain_steady = assemble_matrix(model.mesh, strain_arrays(model.mesh, steady.q, model.points).stiffness)
         if self.solver.modes is None:
             self._full = FullSystem(model, steady)
+            load = self._full_coordinate_load
         else:
             corrections = [self._pitch_unit] + ([self._damper_unit] if np.any(self._damper_unit) else [])
             self._modal = modal_model(model, steady, self.solver.modes, corrections=corrections)
-        self._stepper = HhtStepper(self._system(None), self._load, 0.0, self.solver.alpha, self.solver.newton_tolerance,
-                                   self._load_tangent)
+            self._projected = ModalLoads.of(self._modal, self._maps, model.points.twist_rad, self._damper_unit,
+                                            self._pitch_unit)
+            load = self._modal_coordinate_load
+        self._stepper = HhtStepper(self._system(None), load, 0.0, self.solver.alpha, self.solver.newton_tolerance)
 
     def structural_damping_factor(self, settling_ratio: float | None) -> float:
         """beta [s] of the stiffness-proportional damping, the case's plus the settling part."""
@@ -311,18 +348,6 @@ class FemFormulation:
         return (weight * (f_y * c - f_z * s)) @ self._maps.v + (weight * (f_y * s + f_z * c)) @ self._maps.w \
             + (weight * m_x) @ self._maps.phi
 
-    def _load_tangent(self, t: float, q: np.ndarray) -> np.ndarray:
-        """d(load)/dq (N, N): the airloads turn with the section pitch, d f_v / d theta = -f_w and
-        d f_w / d theta = f_v (the rest of the load does not depend on the state)."""
-        if self._airloads is None:
-            return np.zeros((self.model.dof_count, self.model.dof_count))
-        f_y, f_z, _ = self._airloads(self.omega * t)
-        theta = self.model.points.twist_rad + self._maps.phi @ q
-        c, s = np.cos(theta), np.sin(theta)
-        weight = self._ramp(t) * self.model.points.weight_m
-        f_v, f_w = f_y * c - f_z * s, f_y * s + f_z * c
-        return self._maps.v.T @ ((-weight * f_w)[:, None] * self._maps.phi) + self._maps.w.T @ ((weight * f_v)[:, None] * self._maps.phi)
-
     def _damper(self, psi: float) -> float:
         return 0.0 if self.inputs.damper_force_N is None else float(self.inputs.damper_force_N(psi))
 
@@ -348,6 +373,19 @@ class FemFormulation:
         periodic = self._airload_vector(psi, q) + self._damper(psi) * self._damper_unit
         control = (self._control_angle(t) - self._collective_0) * self._pitch_unit
         return static + self._ramp(t) * (periodic - static) + control
+
+    def _full_coordinate_load(self, t: float, y: np.ndarray) -> np.ndarray:
+        system = self._full
+        return system.generalised_load(self._load(t, system.to_physical(y)))
+
+    def _modal_coordinate_load(self, t: float, eta: np.ndarray) -> np.ndarray:
+        """Phi^T (f(t, q) - f_0) of ``_load``, computed in modal coordinates (no N-sized work)."""
+        psi = self.omega * t
+        projected = self._projected
+        airloads = 0.0 if self._airloads is None else projected.airloads(self._airloads(psi)[None], eta[None], self._sweep_m,
+                                                                          self.model.points.weight_m)[0]
+        periodic = airloads + self._damper(psi) * projected.damper
+        return self._ramp(t) * (periodic - projected.static) + (self._control_angle(t) - self._collective_0) * projected.pitch
 
     # --- periodic solution in the frequency domain (modal) -------------------------------------
 
@@ -378,14 +416,14 @@ class FemFormulation:
         eta = np.zeros((steps, system.size))
         damper = np.array([self._damper(a) for a in psi])
         sections = None if self._airloads is None else np.array([self._airloads(a) for a in psi])
+        projected, weight = self._projected, self.model.points.weight_m
         change = np.inf
         for iteration in range(1, max_iterations + 1):
-            q = system.to_physical(eta)
             theta = self._periodic_control(psi)
-            airloads = 0.0 if sections is None else self._nodal_airloads(sections, q)
-            loads = (airloads + damper[:, None] * self._damper_unit
-                     + (theta - self._collective_0)[:, None] * self._pitch_unit)
-            forcing = np.fft.rfft(loads - system.static_load, axis=0)[: harmonics + 1] @ system.basis
+            airloads = 0.0 if sections is None else projected.airloads(sections, eta, self._sweep_m, weight)
+            loads = (airloads + damper[:, None] * projected.damper + (theta - self._collective_0)[:, None] * projected.pitch
+                     - projected.static)
+            forcing = np.fft.rfft(loads, axis=0)[: harmonics + 1]
             coefficients = np.array([op @ f for op, f in zip(operators, forcing)])
             spectrum = np.zeros((steps // 2 + 1, system.size), dtype=complex)
             spectrum[: harmonics + 1] = coefficients

@@ -79,12 +79,8 @@ class FullSystem:
     def generalised_load(self, load: np.ndarray) -> np.ndarray:
         return np.asarray(load)[self.free]
 
-    def generalised_tangent(self, matrix: np.ndarray) -> np.ndarray:
-        """A load tangent dload/dq (N, N) in the system's coordinates."""
-        return np.asarray(matrix)[np.ix_(self.free, self.free)]
-
     def force(self, y: np.ndarray, y_dot: np.ndarray) -> np.ndarray:
-        """F(y, y.) = r(q) + (C + G) y. + beta K_U(q) y. (no tangent matrices: first-order jets)."""
+        """F(y, y.) = r(q) + (C + G) y. + beta K_U(q) y. (closed-form gradients, no tangent matrices)."""
         restoring, strain_rate = restoring_force(self.model, self.to_physical(y), self.rates_to_physical(y_dot))
         return restoring[self.free] - self._control + self._damping @ y_dot + self._beta * strain_rate[self.free]
 
@@ -157,7 +153,8 @@ def integrate_hht(system, load_fn, t, alpha: float = -0.1, tolerance: float = NE
     ValueError for alpha outside [-1/3, 0]; IntegrationError if a step does not converge.
     """
     t = np.asarray(t, dtype=float)
-    stepper = HhtStepper(system, load_fn, float(t[0]), alpha, tolerance)
+    stepper = HhtStepper(system, lambda time, y: system.generalised_load(load_fn(time, system.to_physical(y))),
+                         float(t[0]), alpha, tolerance)
     ys, vs, iterations = [stepper.y], [stepper.v], [0]
     for h in np.diff(t):
         iterations.append(stepper.step(float(h)))
@@ -181,14 +178,12 @@ class HhtStepper:
     # A nonlinear system's iteration matrix is refactored once a step needs more iterations than this.
     REFACTOR_AFTER = 3
 
-    def __init__(self, system, load_fn, t0: float = 0.0, alpha: float = -0.1, tolerance: float = NEWTON_TOLERANCE,
-                 load_tangent=None):
-        """``load_tangent(t, q)``, if given, is dload/dq (N, N) of the state-dependent loads: it
-        joins the iteration matrix, so that Newton's method stays quadratic for follower loads."""
+    def __init__(self, system, load_fn, t0: float = 0.0, alpha: float = -0.1, tolerance: float = NEWTON_TOLERANCE):
+        """``load_fn(t, y)`` is the load in the system's own coordinates (``system.generalised_load``
+        of the nodal load at the state ``system.to_physical(y)``)."""
         if not -1.0 / 3.0 <= alpha <= 0.0:
             raise ValueError(f"HHT alpha must lie in [-1/3, 0], got {alpha!r}")
         self.system, self.load_fn, self.alpha, self.tolerance = system, load_fn, alpha, tolerance
-        self.load_tangent = load_tangent
         self.beta, self.gamma = (1.0 - alpha) ** 2 / 4.0, 0.5 - alpha
         self.mass = system.mass_matrix()
         self.t = t0
@@ -201,7 +196,7 @@ class HhtStepper:
     def refresh(self) -> None:
         """Re-evaluate force, load and acceleration at the current state (after a damping change)."""
         system = self.system
-        self.load = system.generalised_load(self.load_fn(self.t, system.to_physical(self.y)))
+        self.load = self.load_fn(self.t, self.y)
         self.force = system.force(self.y, self.v)
         self.a = scipy.linalg.solve(self.mass, self.load - self.force, assume_a="sym")
         self._factors = None
@@ -224,7 +219,7 @@ class HhtStepper:
             a_next = (y_next - predictor) / (beta * h * h)
             v_next = v + h * ((1.0 - gamma) * a + gamma * a_next)
             force_next = system.force(y_next, v_next)
-            load_next = system.generalised_load(self.load_fn(t_next, system.to_physical(y_next)))
+            load_next = self.load_fn(t_next, y_next)
             rhs = (1.0 + alpha) * load_next + history
             residual = self.mass @ a_next + (1.0 + alpha) * force_next - rhs
             scale = max(np.linalg.norm(self.mass @ a_next), np.linalg.norm(force_next), np.linalg.norm(rhs), 1.0)
@@ -235,7 +230,7 @@ class HhtStepper:
                 break
             slow = iteration > self.REFACTOR_AFTER or norm > previous
             if self._factors is None or self._factored_for != h or (slow and not fresh):
-                self._factor(y_next, h, t_next)
+                self._factor(y_next, h)
                 fresh = True
             previous = norm
             y_next = y_next - scipy.linalg.lu_solve(self._factors, residual)
@@ -249,10 +244,8 @@ class HhtStepper:
         self.force, self.load = force_next, load_next
         return iteration - 1
 
-    def _factor(self, y, h, t) -> None:
+    def _factor(self, y, h) -> None:
         k_t, c_t = self.system.tangents(y)
-        if self.load_tangent is not None:
-            k_t = k_t - self.system.generalised_tangent(self.load_tangent(t, self.system.to_physical(y)))
         beta, gamma, alpha = self.beta, self.gamma, self.alpha
         jacobian = self.mass / (beta * h * h) + (1.0 + alpha) * (k_t + gamma / (beta * h) * c_t)
         self._factors = scipy.linalg.lu_factor(jacobian)

@@ -32,32 +32,25 @@ class Jet:
         self.hess = hess
 
     @staticmethod
-    def variables(values: np.ndarray, second_order: bool = True) -> list["Jet"]:
-        """Independent variables z_0..z_{n-1} with the given values, shape (P, n).
-
-        ``second_order`` False gives first-order jets (``hess`` None): the value and gradient
-        only, about three times cheaper, for residual evaluations that need no tangent.
-        """
-        values = np.asarray(values)
-        if not np.iscomplexobj(values):
-            values = values.astype(float)
+    def variables(values: np.ndarray) -> list["Jet"]:
+        """Independent variables z_0..z_{n-1} with the given values, shape (P, n)."""
+        values = np.asarray(values, dtype=float)
         points, count = values.shape
         eye = np.eye(count)
-        zero_hess = np.zeros((points, count, count)) if second_order else None
+        zero_hess = np.zeros((points, count, count))
         return [Jet(values[:, i].copy(), np.broadcast_to(eye[i], (points, count)).copy(), zero_hess)
                 for i in range(count)]
 
     # --- arithmetic ---------------------------------------------------------------------
     def __add__(self, other):
         if isinstance(other, Jet):
-            hess = None if self.hess is None else self.hess + other.hess
-            return Jet(self.value + other.value, self.grad + other.grad, hess)
+            return Jet(self.value + other.value, self.grad + other.grad, self.hess + other.hess)
         return Jet(self.value + other, self.grad, self.hess)
 
     __radd__ = __add__
 
     def __neg__(self):
-        return Jet(-self.value, -self.grad, None if self.hess is None else -self.hess)
+        return Jet(-self.value, -self.grad, -self.hess)
 
     def __sub__(self, other):
         return self + (-other)
@@ -68,31 +61,23 @@ class Jet:
     def __mul__(self, other):
         if isinstance(other, Jet):
             a, b = self, other
-            grad = a.value[:, None] * b.grad + b.value[:, None] * a.grad
-            if a.hess is None:
-                return Jet(a.value * b.value, grad, None)
             hess = (a.value[:, None, None] * b.hess + b.value[:, None, None] * a.hess
                     + a.grad[:, :, None] * b.grad[:, None, :] + b.grad[:, :, None] * a.grad[:, None, :])
-            return Jet(a.value * b.value, grad, hess)
-        c = np.asarray(other)
+            return Jet(a.value * b.value, a.value[:, None] * b.grad + b.value[:, None] * a.grad, hess)
+        c = np.asarray(other, dtype=float)
         if c.ndim == 0:
-            return Jet(self.value * c, self.grad * c, None if self.hess is None else self.hess * c)
-        return Jet(self.value * c, self.grad * c[:, None], None if self.hess is None else self.hess * c[:, None, None])
+            return Jet(self.value * c, self.grad * c, self.hess * c)
+        return Jet(self.value * c, self.grad * c[:, None], self.hess * c[:, None, None])
 
     __rmul__ = __mul__
 
     def square(self) -> "Jet":
         """f^2 (cheaper than f * f)."""
-        grad = 2.0 * self.value[:, None] * self.grad
-        if self.hess is None:
-            return Jet(self.value**2, grad, None)
         hess = 2.0 * (self.value[:, None, None] * self.hess + self.grad[:, :, None] * self.grad[:, None, :])
-        return Jet(self.value**2, grad, hess)
+        return Jet(self.value**2, 2.0 * self.value[:, None] * self.grad, hess)
 
     def _chain(self, f0, f1, f2) -> "Jet":
         """g(self) for a scalar function g with g = f0, g' = f1, g'' = f2 evaluated at self."""
-        if self.hess is None:
-            return Jet(f0, f1[:, None] * self.grad, None)
         hess = f1[:, None, None] * self.hess + f2[:, None, None] * self.grad[:, :, None] * self.grad[:, None, :]
         return Jet(f0, f1[:, None] * self.grad, hess)
 

@@ -15,10 +15,11 @@ steady state), G the gyroscopic (Coriolis) matrix, C and K_root the root dampers
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
-from rotor_exudyn.fem import element
+from rotor_exudyn.fem import element, energy
 from rotor_exudyn.fem.assembly import assemble_matrix, assemble_vector
 from rotor_exudyn.fem.energy import PointProperties
 from rotor_exudyn.fem.mesh import BladeMesh, build_mesh
@@ -65,6 +66,23 @@ class FemModel:
         if self.root.pitch_prescribed:
             q[self.root.pitch_dof] = collective_rad
         return q
+
+    @cached_property
+    def strain_point_map(self) -> tuple:
+        """(B, B^T), B (P 7, N) sparse: q to the strain fields (u', v', w', v'', w'', phi, phi') at the Gauss points."""
+        matrix = element.point_field_matrix(self.mesh, element.STRAIN_FIELDS)
+        return matrix, matrix.T.tocsr()
+
+    @cached_property
+    def kinematic_point_map(self) -> tuple:
+        """(B, B^T), B (P 6, N) sparse: q to the kinematic fields (u, v, w, v', w', phi) at the Gauss points."""
+        matrix = element.point_field_matrix(self.mesh, element.KINEMATIC_FIELDS)
+        return matrix, matrix.T.tocsr()
+
+    @cached_property
+    def root_stiffness(self) -> np.ndarray:
+        """K_root (N, N)."""
+        return self.root.stiffness_matrix(self.dof_count)
 
     def rigid_pitch(self, collective_rad: float) -> np.ndarray:
         """The undeformed blade set to the control angle: phi = theta_c at every torsion DOF."""
@@ -134,12 +152,16 @@ def restoring_arrays(model: FemModel, q: np.ndarray) -> tuple[np.ndarray, np.nda
 
 def restoring_force(model: FemModel, q: np.ndarray, q_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(restoring (N,), K_U(q) q. (N,)): the restoring force of :class:`StateArrays` and the rate
-    of the strain-energy force along q., without any tangent matrix (residual evaluations)."""
-    mesh = model.mesh
-    strain, rate = element.strain_force_and_rate(mesh, q, q_dot, model.points)
-    f_cf = element.centrifugal_force(mesh, q, model.points, model.omega_rad_s, model.precone_rad)
-    k_root = model.root.stiffness_matrix(mesh.dof_count)
-    return assemble_vector(mesh, strain - f_cf) + k_root @ q, assemble_vector(mesh, rate)
+    of the strain-energy force along q., without any tangent matrix (residual evaluations): closed-form
+    gradients at the Gauss points, mapped with the model's sparse point maps (two products each)."""
+    points = model.points
+    (strain, strain_t), (kinematic, kinematic_t) = model.strain_point_map, model.kinematic_point_map
+    count = points.x_m.size
+    grad, rate = energy.strain_energy_gradient((strain @ q).reshape(count, -1), (strain @ q_dot).reshape(count, -1), points)
+    f_cf = energy.centrifugal_potential_gradient((kinematic @ q).reshape(count, -1), points, model.omega_rad_s, model.precone_rad)
+    weight = points.weight_m[:, None]
+    restoring = strain_t @ (weight * grad).ravel() - kinematic_t @ (weight * f_cf).ravel() + model.root_stiffness @ q
+    return restoring, strain_t @ (weight * rate).ravel()
 
 
 def restoring_and_strain_tangent(model: FemModel, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -61,10 +61,6 @@ class ModalModel:
         """Phi^T (f - f_static) for a full nodal load vector f (N,)."""
         return self.basis.T @ (np.asarray(load) - self.static_load)
 
-    def generalised_tangent(self, matrix: np.ndarray) -> np.ndarray:
-        """A load tangent dload/dq (N, N) in modal coordinates, Phi^T (dload/dq) Phi."""
-        return self.basis.T @ matrix @ self.basis
-
     def force(self, eta: np.ndarray, eta_dot: np.ndarray) -> np.ndarray:
         """K eta + C eta.: the internal force."""
         return self.stiffness @ eta + self.damping @ eta_dot

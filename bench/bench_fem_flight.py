@@ -1,0 +1,77 @@
+"""Speed of the FEM flight formulations on UH-60A counter 8534 (1 deg steps); prints, never asserts.
+
+Targets: full FEM at most 0.5 s per revolution, modal HHT at most 0.03 s per revolution, the modal
+harmonic balance at most 50 ms, a ``compare`` of one flight (three formulations) under a minute.
+Each revolution is timed after two revolutions of start-up, under the settling damping, with the
+controls at the trim's first guess (the cost per revolution does not depend on the trim).
+
+    .venv/bin/python bench/bench_fem_flight.py [--compare]
+"""
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from rotor_exudyn.airloads import load_flight_case
+from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
+from rotor_exudyn.flight import FlightSettings, TrimTarget, damper_force, flight_airloads
+from rotor_exudyn.inputs import load_case
+
+DATA = Path(__file__).resolve().parent.parent / "data" / "uh60a"
+
+
+def formulation(modes: int | None) -> tuple[FemFormulation, TrimTarget]:
+    case = load_case(DATA / "blade.toml")
+    flight = load_flight_case(DATA / "c8534" / "case.toml")
+    inputs = FemInputs(flight_airloads(flight), damper_force(flight))
+    solver = FemSolverSettings(modes=modes)
+    return (FemFormulation(case, inputs, flight.spec.damping, FlightSettings(progress=False), solver),
+            TrimTarget.from_controls(flight.spec.controls))
+
+
+def seconds_per_revolution(modes: int | None, revolutions: int = 3) -> tuple[float, float]:
+    model, target = formulation(modes)
+    controls = model.initial_controls(target)
+    for _ in range(2):
+        model.advance_revolution(controls, 0.9)
+    start = time.perf_counter()
+    for _ in range(revolutions):
+        model.advance_revolution(controls, 0.9)
+    return (time.perf_counter() - start) / revolutions, model.newton_iterations_per_step
+
+
+def harmonic_balance_seconds(repeats: int = 5) -> tuple[float, int]:
+    model, target = formulation(10)
+    model.harmonic_balance(target)          # builds the steady state and the modal model once
+    times = []
+    for _ in range(repeats):
+        result = model.harmonic_balance(target)
+        times.append(result.wall_s)
+    return min(times), result.iterations
+
+
+def compare_seconds() -> float:
+    from rotor_exudyn.compare import compare_formulations
+
+    start = time.perf_counter()
+    compare_formulations(DATA / "blade.toml", DATA / "c8534" / "case.toml", settings=FlightSettings(progress=False))
+    return time.perf_counter() - start
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--compare", action="store_true", help="also time a whole compare of counter 8534")
+    args = parser.parse_args(argv)
+    full, iterations = seconds_per_revolution(None)
+    print(f"full FEM: {full:.3f} s/rev ({iterations:.2f} Newton corrections per step)   target 0.5")
+    modal, _ = seconds_per_revolution(10)
+    print(f"modal FEM, HHT: {modal:.4f} s/rev   target 0.03")
+    balance, passes = harmonic_balance_seconds()
+    print(f"modal FEM, harmonic balance 0-10/rev: {1e3 * balance:.1f} ms ({passes} passes)   target 50")
+    if args.compare:
+        print(f"compare counter 8534, three formulations: {compare_seconds():.1f} s   target 60")
+
+
+if __name__ == "__main__":
+    main()
