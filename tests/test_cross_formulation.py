@@ -20,7 +20,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from rotor_exudyn.analysis.comparison import complex_harmonics, load_signals
+from rotor_exudyn.analysis.comparison import group_differences
 from rotor_exudyn.validation.cross_formulation import (
     SETTINGS, TARGET, HarmonicAirloads, formulation, solve, uniform_test_blade, with_elements,
 )
@@ -28,15 +28,7 @@ from rotor_exudyn.validation.cross_formulation import (
 
 def harmonic_difference(loads, reference) -> dict[str, float]:
     """quantity -> largest |c_n - c_n,ref| (n = 1..5) over the stations, over the group scale."""
-    ours = {(q, r): s for q, r, s in load_signals(loads)}
-    out: dict[str, float] = {}
-    scales: dict[str, float] = {}
-    for quantity, station, samples in load_signals(reference):
-        scales[quantity] = max(scales.get(quantity, 0.0), float(np.ptp(samples)))
-    for quantity, station, samples in load_signals(reference):
-        difference = np.abs(complex_harmonics(ours[(quantity, station)]) - complex_harmonics(samples)).max()
-        out[quantity] = max(out.get(quantity, 0.0), float(difference) / scales[quantity])
-    return out
+    return {quantity: max(entry["harmonics"]) for quantity, entry in group_differences(loads, reference).items()}
 
 
 @pytest.fixture(scope="module")

@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rotor_exudyn.analysis.comparison import differences
+from rotor_exudyn.analysis.comparison import group_differences
 from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
 from rotor_exudyn.flight import FlightSettings, TrimTarget, solve_flight
 from rotor_exudyn.inputs import RotorCase, load_case
@@ -141,29 +141,24 @@ def study(folder: Path) -> dict:
     for modes in (6, 10, 16):
         runs[f"modal {modes} modes"] = solve("modal", with_elements(case, 20), airloads, modes=modes)
     loads = {name: solution.loads[0] for name, (solution, _) in runs.items()}
-    rows = differences(loads, "fem 20 elements")
-    table = {}
-    for row in rows:
-        entry = table.setdefault(row.formulation, {})
-        slot = entry.setdefault(row.quantity, {"peak_to_peak_rel": 0.0, "harmonics_rel": [0.0] * 5})
-        slot["peak_to_peak_rel"] = max(slot["peak_to_peak_rel"], abs(row.peak_to_peak_rel))
-        slot["harmonics_rel"] = [max(a, b) for a, b in zip(slot["harmonics_rel"], row.harmonics_rel)]
+    reference = loads["fem 20 elements"]
     return {
         "reference": "fem 20 elements",
         "runs": {name: {"converged": s.converged, "revolutions": s.revolutions, "wall_s": wall, "s_per_rev": wall / s.revolutions}
                  for name, (s, wall) in runs.items()},
-        "largest_differences": table,
+        "largest_differences": {name: group_differences(result, reference) for name, result in loads.items()
+                                if name != "fem 20 elements"},
     }
 
 
 def print_study(result: dict) -> None:
-    print(f"largest difference over stations 0.2-0.9 R from the {result['reference']}, % of its peak to peak")
+    print(f"largest difference over stations 0.2-0.9 R from the {result['reference']}, % of the load's largest peak to peak")
     print(f"{'run':22s} {'load':16s} {'p-p':>6s} " + " ".join(f"{n}/rev".rjust(6) for n in range(1, 6)) + "   s/rev  revs")
     for name, quantities in result["largest_differences"].items():
         run = result["runs"][name]
         for quantity, values in quantities.items():
-            cells = " ".join(f"{100 * v:6.2f}" for v in values["harmonics_rel"])
-            print(f"{name:22s} {quantity:16s} {100 * values['peak_to_peak_rel']:6.2f} {cells}   {run['s_per_rev']:5.2f}  {run['revolutions']:3d}")
+            cells = " ".join(f"{100 * v:6.2f}" for v in values["harmonics"])
+            print(f"{name:22s} {quantity:16s} {100 * values['peak_to_peak']:6.2f} {cells}   {run['s_per_rev']:5.2f}  {run['revolutions']:3d}")
 
 
 def main(argv=None) -> None:

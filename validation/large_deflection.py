@@ -28,7 +28,6 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 
 from rotor_exudyn.fem import build_model, concentrated_load, sectional_loads, steady_state
 from rotor_exudyn.inputs import load_case

@@ -29,17 +29,14 @@ import dataclasses
 import json
 from pathlib import Path
 
-import numpy as np
-
 from rotor_exudyn.airloads import load_flight_case
-from rotor_exudyn.analysis.comparison import differences
+from rotor_exudyn.analysis.comparison import differences, group_differences
 from rotor_exudyn.flight import FlightSettings
 from rotor_exudyn.inputs import load_case
 from rotor_exudyn.run import run_flight
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "uh60a"
 MULTIBODY_ELEMENTS = (20, 40, 60)
-QUANTITIES = ("flap_moment_Nm", "chord_moment_Nm", "torsion_Nm", "pitch_link_N")
 
 
 def runs(flight_name: str, settings: FlightSettings = FlightSettings(progress=False)) -> dict:
@@ -63,19 +60,10 @@ def summarise(flight_runs: dict) -> dict:
                               "wall_s": run.solution.wall_s, "s_per_rev": run.solution.wall_s / run.solution.revolutions}
                        for name, run in flight_runs.items()}}
     for reference in ("fem", "multibody 20"):
-        rows = differences(loads, reference)
-        scale = {q: max(r.peak_to_peak for r in rows if r.formulation == reference and r.quantity == q) for q in QUANTITIES}
-        table: dict = {}
-        for row in rows:
-            if row.formulation == reference:
-                continue
-            ref_pp = row.peak_to_peak / (1.0 + row.peak_to_peak_rel) if np.isfinite(row.peak_to_peak_rel) else 0.0
-            entry = table.setdefault(row.formulation, {}).setdefault(row.quantity, {"peak_to_peak": 0.0, "harmonics": [0.0] * 5})
-            entry["peak_to_peak"] = max(entry["peak_to_peak"], abs(row.peak_to_peak - ref_pp) / scale[row.quantity])
-            entry["harmonics"] = [max(a, d * ref_pp / scale[row.quantity]) for a, d in zip(entry["harmonics"], row.harmonics_rel)]
-        result[f"against {reference}"] = table
+        result[f"against {reference}"] = {name: group_differences(other, loads[reference])
+                                          for name, other in loads.items() if name != reference}
         result[f"stations against {reference}"] = [row.as_json() | {"peak_to_peak": row.peak_to_peak}
-                                                   for row in rows if row.formulation != reference]
+                                                   for row in differences(loads, reference) if row.formulation != reference]
     return result
 
 

@@ -81,3 +81,22 @@ def differences(loads: dict[str, BladeLoads], reference: str) -> list[LoadDiffer
                 harmonics_rel=tuple(float(d) for d in (np.abs(c - c_ref) / scale if scale > 0 else np.full(c.shape, np.nan))),
             ))
     return rows
+
+
+def group_differences(loads: BladeLoads, reference: BladeLoads) -> dict[str, dict[str, object]]:
+    """quantity -> {"peak_to_peak": d, "harmonics": [d_1..d_5]}: the largest difference over the
+    stations, relative to the load's group scale, the largest peak to peak of that load over the
+    reference's stations (a station where a moment changes sign then does not turn a small absolute
+    difference into a large relative one). Harmonic differences are |c_n - c_n,ref|."""
+    ours = {(q, r): s for q, r, s in load_signals(loads)}
+    scale: dict[str, float] = {}
+    for quantity, _, samples in load_signals(reference):
+        scale[quantity] = max(scale.get(quantity, 0.0), float(np.ptp(samples)))
+    out: dict[str, dict[str, object]] = {}
+    for quantity, station, samples in load_signals(reference):
+        mine = ours[(quantity, station)]
+        entry = out.setdefault(quantity, {"peak_to_peak": 0.0, "harmonics": [0.0] * len(COMPARED_HARMONICS)})
+        entry["peak_to_peak"] = max(entry["peak_to_peak"], abs(float(np.ptp(mine)) - float(np.ptp(samples))) / scale[quantity])
+        harmonic = np.abs(complex_harmonics(mine) - complex_harmonics(samples)) / scale[quantity]
+        entry["harmonics"] = [max(a, float(b)) for a, b in zip(entry["harmonics"], harmonic)]
+    return out
