@@ -321,7 +321,7 @@ def plot_comparison(loads: dict, quantity: str, title: str, harmonic_orders=(1, 
     axes[-1, 0].set_xlabel("azimuth psi [deg]")
     axes[-1, 1].set_xlabel("harmonic [per rev]")
     handles, labels = axes[0, 0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside upper right", ncols=len(names), fontsize=8)
+    fig.legend(handles, labels, loc="outside lower center", ncols=len(names), fontsize=8)
     fig.suptitle(f"{title}\n{COMPARISON_LABELS[quantity]}: waveforms and 1-5/rev harmonics", fontsize=9)
     return fig
 

@@ -313,6 +313,7 @@ class FemFormulation:
         qc = np.array([model.mesh.sections.at(r).qc_offset_m for r in x])
         self._sweep_m = sweep_offset_m(x, case.tip)
         self._airloads = None if self.inputs.airloads is None else self.inputs.airloads.at_points(x, qc)
+        self._airload_cache: dict[int, np.ndarray] = {}
         root = case.root
         self._damper_unit = np.zeros(model.dof_count)
         if self.inputs.damper_force_N is not None and root.lag_damper_hub_point_m is not None:
@@ -337,7 +338,20 @@ class FemFormulation:
         (``fem.loads.distributed_loads``, here with the point maps so that S states cost one product)."""
         if self._airloads is None:
             return np.zeros((len(psi), self.model.dof_count))
-        return self._nodal_airloads(np.array([self._airloads(a) for a in psi]), q)
+        return self._nodal_airloads(np.array([self._section_airloads(a) for a in psi]), q)
+
+    def _section_airloads(self, psi: float) -> np.ndarray:
+        """The section airloads (3, P) at azimuth psi. The march's azimuths repeat every revolution
+        (steps of 2 pi / steps_per_rev), so each one is evaluated once and kept."""
+        steps = self.settings.steps_per_rev
+        position = (psi / (2.0 * np.pi) * steps) % steps
+        index = int(round(position)) % steps
+        if abs(position - round(position)) > 1e-6:
+            return self._airloads(psi)
+        cached = self._airload_cache.get(index)
+        if cached is None:
+            cached = self._airload_cache[index] = self._airloads(2.0 * np.pi * index / steps)
+        return cached
 
     def _nodal_airloads(self, sections: np.ndarray, q: np.ndarray) -> np.ndarray:
         """(S, N) nodal airloads from section loads (S, 3, P) on states q (S, N)."""
@@ -382,7 +396,7 @@ class FemFormulation:
         """Phi^T (f(t, q) - f_0) of ``_load``, computed in modal coordinates (no N-sized work)."""
         psi = self.omega * t
         projected = self._projected
-        airloads = 0.0 if self._airloads is None else projected.airloads(self._airloads(psi)[None], eta[None], self._sweep_m,
+        airloads = 0.0 if self._airloads is None else projected.airloads(self._section_airloads(psi)[None], eta[None], self._sweep_m,
                                                                           self.model.points.weight_m)[0]
         periodic = airloads + self._damper(psi) * projected.damper
         return self._ramp(t) * (periodic - projected.static) + (self._control_angle(t) - self._collective_0) * projected.pitch
