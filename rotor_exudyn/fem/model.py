@@ -22,7 +22,7 @@ import numpy as np
 from rotor_exudyn.fem import element, energy
 from rotor_exudyn.fem.assembly import assemble_matrix, assemble_vector
 from rotor_exudyn.fem.energy import PointProperties
-from rotor_exudyn.fem.mesh import BladeMesh, build_mesh
+from rotor_exudyn.fem.mesh import FIELDS, BladeMesh, build_mesh
 from rotor_exudyn.fem.root import RootConditions, root_conditions
 from rotor_exudyn.inputs import RotorCase
 
@@ -68,15 +68,9 @@ class FemModel:
         return q
 
     @cached_property
-    def strain_point_map(self) -> tuple:
-        """(B, B^T), B (P 7, N) sparse: q to the strain fields (u', v', w', v'', w'', phi, phi') at the Gauss points."""
-        matrix = element.point_field_matrix(self.mesh, element.STRAIN_FIELDS)
-        return matrix, matrix.T.tocsr()
-
-    @cached_property
-    def kinematic_point_map(self) -> tuple:
-        """(B, B^T), B (P 6, N) sparse: q to the kinematic fields (u, v, w, v', w', phi) at the Gauss points."""
-        matrix = element.point_field_matrix(self.mesh, element.KINEMATIC_FIELDS)
+    def point_map(self) -> tuple:
+        """(B, B^T), B (P 10, N) sparse: q to all ten fields (``mesh.FIELDS``) at the Gauss points."""
+        matrix = element.point_field_matrix(self.mesh, list(range(len(FIELDS))))
         return matrix, matrix.T.tocsr()
 
     @cached_property
@@ -152,16 +146,23 @@ def restoring_arrays(model: FemModel, q: np.ndarray) -> tuple[np.ndarray, np.nda
 
 def restoring_force(model: FemModel, q: np.ndarray, q_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(restoring (N,), K_U(q) q. (N,)): the restoring force of :class:`StateArrays` and the rate
-    of the strain-energy force along q., without any tangent matrix (residual evaluations): closed-form
-    gradients at the Gauss points, mapped with the model's sparse point maps (two products each)."""
+    of the strain-energy force along q., without any tangent matrix (residual evaluations): the
+    closed-form gradients of strain energy and centrifugal potential at the Gauss points, both in
+    the same field space, mapped with one sparse point map (two products in, two out)."""
     points = model.points
-    (strain, strain_t), (kinematic, kinematic_t) = model.strain_point_map, model.kinematic_point_map
+    forward, adjoint = model.point_map
     count = points.x_m.size
-    grad, rate = energy.strain_energy_gradient((strain @ q).reshape(count, -1), (strain @ q_dot).reshape(count, -1), points)
-    f_cf = energy.centrifugal_potential_gradient((kinematic @ q).reshape(count, -1), points, model.omega_rad_s, model.precone_rad)
+    z, z_dot = (forward @ q).reshape(count, -1), (forward @ q_dot).reshape(count, -1)
+    strain, kinematic = element.STRAIN_FIELDS, element.KINEMATIC_FIELDS
+    grad, rate = energy.strain_energy_gradient(z[:, strain], z_dot[:, strain], points)
+    field_force = np.zeros_like(z)
+    field_rate = np.zeros_like(z)
+    field_force[:, strain] = grad
+    field_force[:, kinematic] -= energy.centrifugal_potential_gradient(z[:, kinematic], points, model.omega_rad_s, model.precone_rad)
+    field_rate[:, strain] = rate
     weight = points.weight_m[:, None]
-    restoring = strain_t @ (weight * grad).ravel() - kinematic_t @ (weight * f_cf).ravel() + model.root_stiffness @ q
-    return restoring, strain_t @ (weight * rate).ravel()
+    restoring = adjoint @ (weight * field_force).ravel() + model.root_stiffness @ q
+    return restoring, adjoint @ (weight * field_rate).ravel()
 
 
 def restoring_and_strain_tangent(model: FemModel, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
