@@ -195,3 +195,26 @@ def test_torsion_frequency_shift_due_to_cg_offset_matches_the_fem(runs):
     multibody, fem = shifts
     message = f"torsion shift: multibody {multibody:+.4f} rad/s, FEM {fem:+.4f} rad/s"
     assert multibody == pytest.approx(fem, rel=0.25), message
+
+
+# --- modes 6-10 of the UH-60A blade ------------------------------------------------------------------
+
+# The identification band widened to 16/rev (more samples, poles and components for the five more
+# modes; the poles of the high modes carry the generalized-alpha dissipation, about 1e-3 at 12-14/rev).
+HIGH_MODES = replace(FreeDecaySettings(), max_frequency_per_rev=16.0, samples_per_rev=90, model_order=64,
+                     components=32, max_damping_ratio=5e-3)
+
+
+def test_uh60a_modes_six_to_ten_match_the_fem():
+    """Measured -0.81, -0.95, -0.09, -0.92, -0.85 % (flap 5.18, flap 7.77, flap 11.19, lag 12.19,
+    torsion 14.17/rev against 5.22, 7.84, 11.20, 12.30, 14.29): the 20 linear elements with lumped
+    masses and rotary inertia sit just below the cubic FEM in the higher modes. Tolerance 1.5 %."""
+    case = _case("uh60a")
+    collective = np.radians(14.5)
+    fem = build_model(case)
+    reference = modes(fem, steady_state(fem, collective), 10)
+    identified = identify_frequencies(case, collective, HIGH_MODES)
+    pairs = pair_modes(identified.modes, reference.frequency_rad_s, reference.types)
+    for k in range(5, 10):
+        assert pairs[k] >= 0, f"mode {k + 1} ({reference.types[k]}) not identified"
+        assert identified.modes.per_rev[pairs[k]] == pytest.approx(reference.per_rev[k], rel=0.015)
