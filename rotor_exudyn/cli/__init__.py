@@ -6,13 +6,6 @@ literate scripts of ``validation/`` (installed as ``rotor_exudyn.validation``).
 """
 from __future__ import annotations
 
-import os
-
-# The FEM's matrices are small (N < 300): a multithreaded BLAS only adds synchronisation, 35 % on
-# a full-FEM revolution on 2 cores (bench/bench_fem_flight.py), and oversubscribes the cores of a
-# sweep's worker processes. Set before numpy is first imported; a user's own setting wins.
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-
 import argparse
 import sys
 from importlib.metadata import version
