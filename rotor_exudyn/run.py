@@ -122,6 +122,17 @@ def build_formulation(name: str, rotor_case: RotorCase, flight: FlightCase, sett
     """The named formulation's model of ``rotor_case`` driven by ``flight``'s inputs."""
     if name not in FORMULATIONS:
         raise ValueError(f"unknown formulation {name!r}: one of {', '.join(FORMULATIONS)}")
+    try:
+        return _build(name, rotor_case, flight, settings, blades)
+    except CaseError:
+        raise
+    except ValueError as error:
+        # What a formulation cannot model in these files (hinge damping on a hingeless root, an FEM
+        # without a control spring, ...): an input error, reported against the files.
+        raise CaseError(rotor_case.source, "", f"{error} (flight case {flight.spec.source}, formulation {name})") from error
+
+
+def _build(name: str, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings, blades: int):
     if name in ("fem", "modal"):
         if blades != 1:
             raise ValueError(f"the {name} formulation models one blade in the rotating frame, not {blades}")

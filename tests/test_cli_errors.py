@@ -237,3 +237,15 @@ def test_a_killed_run_leaves_no_folder_that_looks_complete(tmp_path):
     assert not out.exists() or (out / "summary.json").exists() and (out / "run_info.json").exists()
     # What it leaves is a hidden staging folder, never a folder that looks like results.
     assert [p.name for p in tmp_path.iterdir() if not p.name.startswith(".out.incomplete-")] == []
+
+
+def test_a_formulation_that_cannot_model_the_files_is_an_input_error(tmp_path, capsys):
+    """Hinge damping ratios on a hingeless blade: exit 2 with the file named, for every formulation."""
+    blade = tmp_path / "blade.toml"
+    text = (ROOT / "data" / "uh60a" / "blade.toml").read_text()
+    blade.write_text(text.replace('root = "articulated"', 'root = "hingeless"').replace(
+        'properties = "blade_properties.csv"', f'properties = "{ROOT / "data" / "uh60a" / "blade_properties.csv"}"'))
+    for formulation in ("multibody", "fem"):
+        code, err = run_cli(["run", "--blade", blade, "--formulation", formulation, "--out", tmp_path / formulation], capsys)
+        assert code == 2
+        assert "hingeless root" in err and "blade.toml" in err

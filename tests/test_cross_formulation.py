@@ -113,3 +113,14 @@ def test_the_modal_fem_approaches_the_full_fem_as_modes_are_added(case, airloads
     assert torsion[0] > 10 * torsion[1] > 10 * torsion[2] and torsion[2] < 0.6 * torsion[1]
     assert flap[2] <= flap[1] <= flap[0]
     assert flap[2] < 0.01 and torsion[2] < 0.012
+
+
+def test_the_fem_rejects_hinge_damping_on_a_hingeless_blade_as_the_multibody_model_does(tmp_path):
+    from rotor_exudyn.validation import cross_formulation
+
+    case = uniform_test_blade(tmp_path, elements=4)
+    hingeless = dataclasses.replace(case, rotor=dataclasses.replace(case.rotor, root="hingeless", hinge_offset_m=0.0))
+    for name in ("fem", "modal", "multibody"):
+        with pytest.raises(ValueError, match="hingeless root"):
+            formulation(name, hingeless, HarmonicAirloads())
+    assert cross_formulation.DAMPING.flap_ratio > 0.0

@@ -195,6 +195,9 @@ class FemFormulation:
         if case.root.control_stiffness_Nm_per_rad <= 0.0 or case.root.pitch_horn_arm_m == 0.0:
             raise ValueError(f"{case.source}: the FEM flight imposes the controls through the root torsion spring: "
                              "[root] needs control_stiffness_Nm_per_rad > 0 and a pitch_horn_arm_m")
+        if case.rotor.root != "articulated" and (damping.flap_ratio > 0.0 or damping.lag_ratio > 0.0):
+            raise ValueError("flap_ratio and lag_ratio damp the rigid hinge modes of an articulated blade; "
+                             f"{case.source} has a {case.rotor.root} root")
         if solver.modes is not None and solver.modes < 1:
             raise ValueError(f"the modal FEM needs at least one mode, got {solver.modes}")
         self.name = "fem" if solver.modes is None else "modal"
