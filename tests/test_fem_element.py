@@ -179,12 +179,13 @@ def test_the_residual_path_gives_the_tangent_path_force_and_strain_rate():
     from rotor_exudyn.fem.model import restoring_and_strain_tangent, restoring_force
     from rotor_exudyn.inputs import load_case
 
-    model = dataclasses.replace(build_model(load_case(Path(__file__).resolve().parent.parent / "data" / "uh60a" / "blade.toml")),
-                                precone_rad=0.04)
+    base = build_model(load_case(Path(__file__).resolve().parent.parent / "data" / "uh60a" / "blade.toml"))
     rng = np.random.default_rng(3)
-    q = steady_state(model, np.radians(12.0)).q + 1e-2 * rng.standard_normal(model.dof_count)
-    q_dot = rng.standard_normal(model.dof_count)
-    restoring, _, k_strain = restoring_and_strain_tangent(model, q)
-    residual, strain_rate = restoring_force(model, q, q_dot)
-    assert np.abs(residual - restoring).max() <= 1e-12 * np.abs(restoring).max()
-    assert np.abs(strain_rate - k_strain @ q_dot).max() <= 1e-12 * np.abs(strain_rate).max()
+    for precone in (0.0, 0.04):   # the closed form skips the precone terms at zero precone
+        model = dataclasses.replace(base, precone_rad=precone)
+        q = steady_state(model, np.radians(12.0)).q + 1e-2 * rng.standard_normal(model.dof_count)
+        q_dot = rng.standard_normal(model.dof_count)
+        restoring, _, k_strain = restoring_and_strain_tangent(model, q)
+        residual, strain_rate = restoring_force(model, q, q_dot)
+        assert np.abs(residual - restoring).max() <= 1e-12 * np.abs(restoring).max()
+        assert np.abs(strain_rate - k_strain @ q_dot).max() <= 1e-12 * np.abs(strain_rate).max()

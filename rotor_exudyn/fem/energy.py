@@ -201,32 +201,44 @@ def centrifugal_potential_gradient(z: np.ndarray, p: PointProperties, omega_rad_
     """dT_0'/dz (P, 6) of ``centrifugal_potential_density`` for z = (u, v, w, v', w', phi).
 
     Translation m/2 [Omega^2 p_y^2 + (om_z p_x - om_x p_z)^2] through the c.g. position p(z), and
-    rotation 1/2 sum J_i spin_i^2, spin_i = e_i . Omega in the section axes.
+    rotation 1/2 sum J_i spin_i^2, spin_i = e_i . Omega in the section axes. The terms of the shaft
+    component along the blade, om_x = Omega sin(precone), are skipped without precone.
     """
     u, v, w, dv, dw, phi = z.T
     theta = phi + p.twist_rad
     c, s = np.cos(theta), np.sin(theta)
     om_x, om_z = omega_rad_s * np.sin(precone_rad), omega_rad_s * np.cos(precone_rad)
     eta, m = p.cg_offset_m, p.mass_kg_per_m
-    half_dv2, half_dw2 = 0.5 * dv * dv, 0.5 * dw * dw
-    px = u + p.x_m - eta * (dv * c + dw * s)
-    py = v + eta * (c - half_dv2 * c - dv * dw * s)
-    pz = w + eta * (s - half_dw2 * s)
-    f_x = m * om_z * (om_z * px - om_x * pz)          # dT/dp_x
-    f_y = m * (om_x**2 + om_z**2) * py                # dT/dp_y
-    f_z = -m * om_x * (om_z * px - om_x * pz)         # dT/dp_z
-    spin_x = p.J_polar_kgm * ((1.0 - half_dv2 - half_dw2) * om_x + dw * om_z)
-    spin_y = p.J_flap_kgm * (-(dv * c + dw * s) * om_x + (s - half_dw2 * s) * om_z)
-    spin_z = p.J_lag_kgm * ((dv * s - dw * c) * om_x + (c - half_dw2 * c) * om_z)
+    half_dw2 = 0.5 * dw * dw
+    dv_c_dw_s = dv * c + dw * s
+    e_y1 = c - 0.5 * dv * dv * c - dv * dw * s      # e_y . y_B
+    e_y2 = s - half_dw2 * s                          # e_y . z_B
+    e_z2 = c - half_dw2 * c                          # e_z . z_B
+    px = u + p.x_m - eta * dv_c_dw_s
+    py = v + eta * e_y1
+    f_y = m * (om_x**2 + om_z**2) * py               # dT/dp_y
+    spin_y = p.J_flap_kgm * e_y2 * om_z
+    spin_z = p.J_lag_kgm * e_z2 * om_z
+    spin_x = p.J_polar_kgm * dw * om_z
     gradient = np.empty_like(z)
+    if om_x:
+        pz = w + eta * e_y2
+        axial = om_z * px - om_x * pz
+        f_x, f_z = m * om_z * axial, -m * om_x * axial   # dT/dp_x, dT/dp_z
+        spin_x = spin_x + p.J_polar_kgm * (1.0 - 0.5 * dv * dv - half_dw2) * om_x
+        spin_y = spin_y - p.J_flap_kgm * dv_c_dw_s * om_x
+        spin_z = spin_z + p.J_lag_kgm * (dv * s - dw * c) * om_x
+    else:
+        f_x, f_z = m * om_z * om_z * px, np.zeros_like(px)
     gradient[:, 0] = f_x
     gradient[:, 1] = f_y
     gradient[:, 2] = f_z
-    gradient[:, 3] = (-eta * (c * f_x + (dv * c + dw * s) * f_y) - spin_x * dv * om_x - spin_y * c * om_x
-                      + spin_z * s * om_x)
-    gradient[:, 4] = (-eta * (s * f_x + dv * s * f_y + dw * s * f_z) + spin_x * (om_z - dw * om_x)
-                      - spin_y * s * (om_x + dw * om_z) - spin_z * c * (om_x + dw * om_z))
-    gradient[:, 5] = (eta * ((dv * s - dw * c) * f_x + (half_dv2 * s - s - dv * dw * c) * f_y + (c - half_dw2 * c) * f_z)
-                      + spin_y * ((dv * s - dw * c) * om_x + (c - half_dw2 * c) * om_z)
-                      + spin_z * ((dv * c + dw * s) * om_x + (half_dw2 * s - s) * om_z))
+    gradient[:, 3] = -eta * (c * f_x + dv_c_dw_s * f_y)
+    gradient[:, 4] = -eta * s * (f_x + dv * f_y + dw * f_z) + spin_x * om_z - (spin_y * s + spin_z * c) * dw * om_z
+    gradient[:, 5] = (eta * ((dv * s - dw * c) * f_x - (s - 0.5 * dv * dv * s + dv * dw * c) * f_y + e_z2 * f_z)
+                      + (spin_y * e_z2 - spin_z * e_y2) * om_z)
+    if om_x:
+        gradient[:, 3] += (-spin_x * dv - spin_y * c + spin_z * s) * om_x
+        gradient[:, 4] += (-spin_x * dw - spin_y * s - spin_z * c) * om_x
+        gradient[:, 5] += (spin_y * (dv * s - dw * c) + spin_z * dv_c_dw_s) * om_x
     return gradient
