@@ -133,34 +133,38 @@ def span_damping_matrices(model: FemModel) -> tuple[np.ndarray, np.ndarray]:
 class ModalLoads:
     """The formulation's loads projected on a modal basis Phi (N, n), for the modal FEM's steps.
 
-    v, w, phi : (P, n) Phi's lag, flap and pitch displacements at the Gauss points
-    theta_0 : (P,) section angle of the steady state; damper, pitch, static : (n,) Phi^T of the unit
-    damper load, the unit control load (K_c on the root pitch) and the steady state's static load
+    v, w, phi : (P, n) Phi's lag, flap and pitch displacements at the Gauss points, times the
+    points' quadrature weights; theta_0 : (P,) section angle of the steady state; phi_modes : (P, n)
+    the pitch at the points per modal coordinate; sweep_m : (P,) the swept tip's offset; damper,
+    pitch, static : (n,) Phi^T of the unit damper load, the unit control load (K_c on the root
+    pitch) and the steady state's static load
     """
 
     v: np.ndarray
     w: np.ndarray
     phi: np.ndarray
+    phi_modes: np.ndarray
     theta_0: np.ndarray
+    sweep_m: np.ndarray
     damper: np.ndarray
     pitch: np.ndarray
     static: np.ndarray
 
     @classmethod
-    def of(cls, modal: ModalModel, maps: "PointMaps", twist_rad: np.ndarray, damper_unit: np.ndarray,
+    def of(cls, modal: ModalModel, maps: "PointMaps", points, sweep_m: np.ndarray, damper_unit: np.ndarray,
            pitch_unit: np.ndarray) -> "ModalLoads":
-        basis = modal.basis
-        return cls(v=maps.v @ basis, w=maps.w @ basis, phi=maps.phi @ basis, theta_0=twist_rad + maps.phi @ modal.q_steady,
+        basis, weight = modal.basis, points.weight_m[:, None]
+        return cls(v=weight * (maps.v @ basis), w=weight * (maps.w @ basis), phi=weight * (maps.phi @ basis),
+                   phi_modes=maps.phi @ basis, theta_0=points.twist_rad + maps.phi @ modal.q_steady, sweep_m=sweep_m,
                    damper=basis.T @ damper_unit, pitch=basis.T @ pitch_unit, static=basis.T @ modal.static_load)
 
-    def airloads(self, sections: np.ndarray, eta: np.ndarray, sweep_m: np.ndarray, weight_m: np.ndarray) -> np.ndarray:
-        """Phi^T of the nodal airloads (S, n) of section loads (S, 3, P) on the states eta (S, n)
-        (``FemFormulation._nodal_airloads``, projected)."""
-        f_y, f_z = sections[:, 0], sections[:, 1]
-        m_x = sections[:, 2] + f_z * sweep_m
-        theta = self.theta_0 + eta @ self.phi.T
+    def airloads(self, sections: np.ndarray, eta: np.ndarray) -> np.ndarray:
+        """Phi^T of the nodal airloads of section loads (..., 3, P) on the states eta (..., n):
+        (``FemFormulation._nodal_airloads``, projected), for one state or S of them."""
+        f_y, f_z = sections[..., 0, :], sections[..., 1, :]
+        theta = self.theta_0 + eta @ self.phi_modes.T
         c, s = np.cos(theta), np.sin(theta)
-        return (weight_m * (f_y * c - f_z * s)) @ self.v + (weight_m * (f_y * s + f_z * c)) @ self.w + (weight_m * m_x) @ self.phi
+        return (f_y * c - f_z * s) @ self.v + (f_y * s + f_z * c) @ self.w + (sections[..., 2, :] + f_z * self.sweep_m) @ self.phi
 
 
 @dataclass(frozen=True)
@@ -279,7 +283,7 @@ class FemFormulation:
         else:
             corrections = [self._pitch_unit] + ([self._damper_unit] if np.any(self._damper_unit) else [])
             self._modal = modal_model(model, steady, self.solver.modes, corrections=corrections)
-            self._projected = ModalLoads.of(self._modal, self._maps, model.points.twist_rad, self._damper_unit,
+            self._projected = ModalLoads.of(self._modal, self._maps, model.points, self._sweep_m, self._damper_unit,
                                             self._pitch_unit)
             load = self._modal_coordinate_load
         self._stepper = HhtStepper(self._system(None), load, 0.0, self.solver.alpha, self.solver.newton_tolerance)
@@ -399,8 +403,7 @@ class FemFormulation:
         """Phi^T (f(t, q) - f_0) of ``_load``, computed in modal coordinates (no N-sized work)."""
         psi = self.omega * t
         projected = self._projected
-        airloads = 0.0 if self._airloads is None else projected.airloads(self._section_airloads(psi)[None], eta[None], self._sweep_m,
-                                                                          self.model.points.weight_m)[0]
+        airloads = 0.0 if self._airloads is None else projected.airloads(self._section_airloads(psi), eta)
         periodic = airloads + self._damper(psi) * projected.damper
         return self._ramp(t) * (periodic - projected.static) + (self._control_angle(t) - self._collective_0) * projected.pitch
 
@@ -433,11 +436,11 @@ class FemFormulation:
         eta = np.zeros((steps, system.size))
         damper = np.array([self._damper(a) for a in psi])
         sections = None if self._airloads is None else np.array([self._airloads(a) for a in psi])
-        projected, weight = self._projected, self.model.points.weight_m
+        projected = self._projected
         change = np.inf
         for iteration in range(1, max_iterations + 1):
             theta = self._periodic_control(psi)
-            airloads = 0.0 if sections is None else projected.airloads(sections, eta, self._sweep_m, weight)
+            airloads = 0.0 if sections is None else projected.airloads(sections, eta)
             loads = (airloads + damper[:, None] * projected.damper + (theta - self._collective_0)[:, None] * projected.pitch
                      - projected.static)
             forcing = np.fft.rfft(loads, axis=0)[: harmonics + 1]

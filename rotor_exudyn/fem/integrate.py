@@ -204,19 +204,18 @@ class HhtStepper:
         self.force = system.force(self.y, self.v)
         self.a = scipy.linalg.solve(self.mass, self.load - self.force, assume_a="sym")
         self._factors = None
+        self._inverse = None
         self._past_a, self._past_h = [], None
 
     def step(self, h: float) -> int:
         """Advance by h [s]; returns the Newton iterations taken."""
+        if self.system.is_linear:
+            return self._linear_step(h)
         system, alpha, beta, gamma = self.system, self.alpha, self.beta, self.gamma
         y, v, a = self.y, self.v, self.a
         t_next = self.t + h
         predictor = y + h * v + h * h * (0.5 - beta) * a
-        # First guess: the acceleration extrapolated from the last steps (``EXTRAPOLATION``).
-        history_a = [a] + self._past_a if self._past_h == h else [a]
-        weights = EXTRAPOLATION[len(history_a) - 1]
-        a_guess = sum(w * past for w, past in zip(weights, history_a))
-        y_next = predictor + beta * h * h * a_guess
+        y_next = predictor + beta * h * h * self._acceleration_guess(h)
         history = -alpha * self.load + alpha * self.force
         fresh = False
         previous = np.inf
@@ -244,13 +243,59 @@ class HhtStepper:
         if not (np.isfinite(norm) and norm <= self.tolerance * scale):
             raise IntegrationError(f"HHT step to t = {t_next:.6g} s did not converge in {iteration} Newton iterations "
                                    f"(|r| = {norm:.3g}, scale {scale:.3g})")
-        if not system.is_linear and iteration - 1 > self.REFACTOR_AFTER:
+        if iteration - 1 > self.REFACTOR_AFTER:
             self._factors = None   # slow convergence: a fresh matrix for the next step
+        self._advance(h, y_next, v_next, a_next, force_next, load_next)
+        return iteration - 1
+
+    def _linear_step(self, h: float) -> int:
+        """The step of a linear system: J y_{n+1} = (1 + alpha) L(t_{n+1}, y_{n+1}) + c_n with the
+        constant iteration matrix J and c_n from the last step, the loads' dependence on the state
+        (follower airloads) by fixed-point iteration. The residual of an iterate is (1 + alpha)
+        times the change of the load it causes: the same test as Newton's, without its algebra."""
+        system, alpha, beta, gamma = self.system, self.alpha, self.beta, self.gamma
+        y, v, a = self.y, self.v, self.a
+        if self._inverse is None or self._factored_for != h:
+            k, c = system.tangents(y)
+            self._inverse = np.linalg.inv(self.mass / (beta * h * h) + (1.0 + alpha) * (k + gamma / (beta * h) * c))
+            self._factored_for = h
+        t_next = self.t + h
+        predictor = y + h * v + h * h * (0.5 - beta) * a
+        _, damping = system.tangents(y)
+        history = -alpha * self.load + alpha * self.force
+        constant = (history + self.mass @ predictor / (beta * h * h)
+                    + (1.0 + alpha) * (damping @ (gamma / (beta * h) * predictor - v - h * (1.0 - gamma) * a)))
+        load = self.load_fn(t_next, predictor + beta * h * h * self._acceleration_guess(h))
+        for iteration in range(1, MAX_NEWTON + 1):
+            y_next = self._inverse @ ((1.0 + alpha) * load + constant)
+            load_next = self.load_fn(t_next, y_next)
+            difference = load_next - load
+            load = load_next
+            norm = (1.0 + alpha) * _norm(difference)
+            scale = max(_norm((1.0 + alpha) * load_next + history), 1.0)
+            if not np.isfinite(norm):
+                break
+            if norm <= self.tolerance * scale:
+                break
+        if not (np.isfinite(norm) and norm <= self.tolerance * scale):
+            raise IntegrationError(f"HHT step to t = {t_next:.6g} s: the state-dependent loads did not converge in "
+                                   f"{iteration} passes (|r| = {norm:.3g}, scale {scale:.3g})")
+        a_next = (y_next - predictor) / (beta * h * h)
+        v_next = v + h * ((1.0 - gamma) * a + gamma * a_next)
+        self._advance(h, y_next, v_next, a_next, system.force(y_next, v_next), load_next)
+        return iteration
+
+    def _acceleration_guess(self, h: float) -> np.ndarray:
+        """The acceleration extrapolated from the last steps (``EXTRAPOLATION``): the first guess."""
+        history_a = [self.a] + self._past_a if self._past_h == h else [self.a]
+        weights = EXTRAPOLATION[len(history_a) - 1]
+        return sum(w * past for w, past in zip(weights, history_a))
+
+    def _advance(self, h, y_next, v_next, a_next, force_next, load_next) -> None:
         self._past_a = ([self.a] + self._past_a)[: len(EXTRAPOLATION) - 1] if self._past_h == h else [self.a]
         self._past_h = h
-        self.t, self.y, self.v, self.a = t_next, y_next, v_next, a_next
+        self.t, self.y, self.v, self.a = self.t + h, y_next, v_next, a_next
         self.force, self.load = force_next, load_next
-        return iteration - 1
 
     def _factor(self, y, h) -> None:
         k_t, c_t = self.system.tangents(y)
