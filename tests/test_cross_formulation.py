@@ -76,10 +76,10 @@ def test_the_three_formulations_agree_on_the_test_blade(marches):
     Multibody (measured 2.2 % flap, 22 % chord, 0.75 % torsion, 1.3 % pitch link):
     * flap 3 %: the multibody 1/rev flapping is 2.7 % larger (1.46 against 1.42 deg), with 20, 40 or
       60 elements alike, so it is the formulations', not the mesh's;
-    * chord 25 %: the test blade's 1/rev chord moment (about 50 N m) is a second-order in-plane
-      effect of flapping (Coriolis and the lift's in-plane component), and the two formulations differ
-      by 36 % in it under a lift alone, while under a chord force alone they agree within 1 %
-      (validation/cross_formulation.py; not explained yet);
+    * chord 25 %: the test blade's 1/rev chord moment (about 50 N m) is a small in-plane effect of the
+      flapping that the two formulations give 36 % apart under a lift alone, while under a chord
+      force alone they agree within 1 % (not explained yet: what was ruled out is in
+      docs/formulation_comparison.md);
     * torsion 1.2 % and pitch link 2 %: the 5/rev torsion, which the linear elements' lumped pitch
       inertia places differently near the first torsion mode (4.5/rev).
     Modal (measured 0.66 % flap, 7.8 % chord, 0.59 % torsion, 0.26 % pitch link): the constant
