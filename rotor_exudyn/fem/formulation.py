@@ -69,8 +69,9 @@ class FemSolverSettings:
     modes : None for the full nonlinear FEM, n for the modal FEM with the first n coupled modes
     elements : element count (None: the blade file's)
     alpha : HHT parameter in [-1/3, 0]
-    newton_tolerance : Newton residual relative to the step's largest force term; 1e-5 moves the
-        UH-60A loads by 1e-7 relative against 1e-7 and needs 2.4 corrections per step against 3.4
+    newton_tolerance : Newton residual relative to the step's largest force term; on counter 8534
+        1e-5 moves every station load and the pitch-link load by at most 3e-6 of its peak to peak
+        against 1e-7, with 1.83 Newton corrections per step against 2.58 (3e-5 and 1e-4: 1.74, 1.73)
     """
 
     modes: int | None = None
