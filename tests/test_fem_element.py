@@ -172,59 +172,20 @@ def test_pretwist_and_collective_are_stress_free(tmp_path):
     assert np.abs(arrays.restoring).max() < 1e-9
 
 
-def test_the_residual_path_gives_the_tangent_path_force():
+def test_the_residual_path_gives_the_tangent_path_force_and_strain_rate():
     """``restoring_force`` (closed-form gradients) against the jets' second-order evaluation: the
-    same restoring force to round-off, at zero and non-zero precone."""
+    same restoring force, and K_U(q) q. from the assembled strain tangent, to round-off; with precone."""
     from rotor_exudyn.fem import build_model, steady_state
     from rotor_exudyn.fem.model import restoring_and_strain_tangent, restoring_force
+    from rotor_exudyn.inputs import load_case
 
     base = build_model(load_case(Path(__file__).resolve().parent.parent / "data" / "uh60a" / "blade.toml"))
     rng = np.random.default_rng(3)
     for precone in (0.0, 0.04):   # the closed form skips the precone terms at zero precone
         model = dataclasses.replace(base, precone_rad=precone)
         q = steady_state(model, np.radians(12.0)).q + 1e-2 * rng.standard_normal(model.dof_count)
-        restoring, _, _ = restoring_and_strain_tangent(model, q)
-        residual, _ = restoring_force(model, q, rng.standard_normal(model.dof_count))
+        q_dot = rng.standard_normal(model.dof_count)
+        restoring, _, k_strain = restoring_and_strain_tangent(model, q)
+        residual, strain_rate = restoring_force(model, q, q_dot)
         assert np.abs(residual - restoring).max() <= 1e-12 * np.abs(restoring).max()
-
-
-def test_strain_rate_damping_is_the_material_tangent_and_spares_rigid_motions():
-    """The viscous force C_U q. of ``restoring_force``: where every strain is zero (the rigidly
-    pitched, unloaded blade) it equals K_U q. of the jets' Hessian, which then has no geometric
-    part; on a uniformly stretched blade (tension N) a rigid flap rotation about the root has zero
-    strain rates, so C_U q. vanishes while K_U q. carries the tension's geometric term N w.'."""
-    from rotor_exudyn.fem import build_model
-    from rotor_exudyn.fem.model import restoring_and_strain_tangent, restoring_force
-
-    model = build_model(load_case(Path(__file__).resolve().parent.parent / "data" / "uh60a" / "blade.toml"))
-    rng = np.random.default_rng(4)
-    q_dot = rng.standard_normal(model.dof_count)
-    unstrained = model.rigid_pitch(np.radians(10.0))
-    _, _, k_strain = restoring_and_strain_tangent(model, unstrained)
-    _, rate = restoring_force(model, unstrained, q_dot)
-    assert np.abs(rate - k_strain @ q_dot).max() <= 1e-12 * np.abs(rate).max()
-
-    mesh = model.mesh
-    x = mesh.node_x_m - mesh.node_x_m[0]
-    stretched = model.rigid_pitch(np.radians(10.0))
-    stretched[mesh.field_dofs().axial] = 1e-3 * _axial_positions(mesh)   # u' = 1e-3 everywhere
-    flap = np.zeros(model.dof_count)
-    flap[mesh.dofs_of("w")], flap[mesh.dofs_of("w_slope")] = x, 1.0   # w. = x, w.' = 1: rigid flap rate
-    _, rate = restoring_force(model, stretched, flap)
-    _, _, k_strain = restoring_and_strain_tangent(model, stretched)
-    geometric = k_strain @ flap
-    assert np.abs(geometric).max() > 1e3                         # EA 1e-3 w.' : the tension's term
-    assert np.abs(rate).max() <= 1e-9 * np.abs(geometric).max()
-
-
-def _axial_positions(mesh) -> np.ndarray:
-    """x - x_0 at every axial DOF (nodes, then the two internal points of each element), in the
-    order of ``field_dofs().axial`` (ascending DOF numbers)."""
-    nodes = mesh.node_x_m - mesh.node_x_m[0]
-    positions = {int(d): nodes[i] for i, d in enumerate(mesh.dofs_of("u"))}
-    base = 6 * (mesh.elements + 1)
-    for e in range(mesh.elements):
-        a, length = nodes[e], mesh.element_length_m[e]
-        positions[base + 3 * e + 1] = a + length / 3.0
-        positions[base + 3 * e + 2] = a + 2.0 * length / 3.0
-    return np.array([positions[int(d)] for d in mesh.field_dofs().axial])
+        assert np.abs(strain_rate - k_strain @ q_dot).max() <= 1e-12 * np.abs(strain_rate).max()

@@ -151,15 +151,12 @@ def centrifugal_potential_density(u, v, w, dv, dw, phi, p: PointProperties, omeg
 # tests/test_fem_element.py checks them against the jets to round-off.
 
 def strain_energy_gradient(z: np.ndarray, z_dot: np.ndarray, p: PointProperties) -> tuple[np.ndarray, np.ndarray]:
-    """(dU'/dz, viscous z-force) at every point, each (P, 7), for z = (u', v', w', v'', w'', phi, phi').
+    """(dU'/dz, d2U'/dz2 z.) at every point, each (P, 7), for z = (u', v', w', v'', w'', phi, phi').
 
     With the stress resultants of the strain measures of ``strain_energy_density``, N = EA a
     (a = eps - e_A k_chord), M_c = EI_lag k_chord - e_A N, M_f = EI_flap k_flap, T = GJ k_tors:
-    dU'/dz = N grad eps + M_c grad k_chord + M_f grad k_flap + T grad k_tors. The second array is
-    the same with the resultants' rates (N., M_c., M_f., T.) from the strain rates g. = grad g . z.:
-    the virtual work of resultants proportional to the strain rates, the material part of
-    d2U'/dz2 z. (the geometric part, the resultants times the rates of grad g, would damp rigid
-    motions of the tensioned blade). Times beta it is strain-rate damping.
+    dU'/dz = N grad eps + M_c grad k_chord + M_f grad k_flap + T grad k_tors, and the strain rate
+    d2U'/dz2 z. is its time derivative along z. (product rule, the measures' rates g. = grad g . z.).
     """
     du, dv, dw, ddv, ddw, phi, dphi = z.T
     du_t, dv_t, dw_t, ddv_t, ddw_t, phi_t, dphi_t = z_dot.T
@@ -182,6 +179,7 @@ def strain_energy_gradient(z: np.ndarray, z_dot: np.ndarray, p: PointProperties)
     gradient[:, 5] = chord * k_flap - flap * k_chord
     gradient[:, 6] = torsion
     # rates along z.
+    c_t, s_t = -s * phi_t, c * phi_t
     k_chord_t = c * ddv_t + s * ddw_t + k_flap * phi_t
     k_flap_t = c * ddw_t - s * ddv_t - k_chord * phi_t
     normal_t = p.EA_N * ((1.0 + du) * du_t + dv * dv_t + dw * dw_t - e_a * k_chord_t)
@@ -189,12 +187,12 @@ def strain_energy_gradient(z: np.ndarray, z_dot: np.ndarray, p: PointProperties)
     flap_t = p.EI_flap_Nm2 * k_flap_t
     torsion_t = p.GJ_Nm2 * (dphi_t + ddv_t * dw + ddv * dw_t)
     rate = np.empty_like(z)
-    rate[:, 0] = normal_t * (1.0 + du)
-    rate[:, 1] = normal_t * dv
-    rate[:, 2] = normal_t * dw + torsion_t * ddv
-    rate[:, 3] = chord_t * c - flap_t * s + torsion_t * dw
-    rate[:, 4] = chord_t * s + flap_t * c
-    rate[:, 5] = chord_t * k_flap - flap_t * k_chord
+    rate[:, 0] = normal_t * (1.0 + du) + normal * du_t
+    rate[:, 1] = normal_t * dv + normal * dv_t
+    rate[:, 2] = normal_t * dw + normal * dw_t + torsion_t * ddv + torsion * ddv_t
+    rate[:, 3] = chord_t * c + chord * c_t - flap_t * s - flap * s_t + torsion_t * dw + torsion * dw_t
+    rate[:, 4] = chord_t * s + chord * s_t + flap_t * c + flap * c_t
+    rate[:, 5] = chord_t * k_flap + chord * k_flap_t - flap_t * k_chord - flap * k_chord_t
     rate[:, 6] = torsion_t
     return gradient, rate
 

@@ -14,7 +14,7 @@ The seed paper's classical formulation: one blade in the rotating frame, moderat
   as the sweep adds the c.g. offset (``fem.mesh``);
 * the flap and lag damping of ``flight.damping`` on the Gauss points (c_j = c x_j w_j, calibrated
   on this discretisation's own rigid hinge modes), structural damping on the strain rates,
-  beta C_U(q) q. on the strain rates (``integrate.FullSystem.set_damping``), root dampers;
+  beta K_U(q) q. (``integrate.FullSystem.set_damping``), root dampers;
 * pitch-link load P = K_c (phi_root - theta_c) / a from the control-spring moment and the horn arm.
 
 Full: the nonlinear FEM (``integrate.FullSystem``) about the steady state. Modal: the first n
@@ -40,10 +40,12 @@ from typing import Callable
 import numpy as np
 
 from rotor_exudyn.analysis.blade_loads import BladeLoads
+from rotor_exudyn.fem.assembly import assemble_matrix
+from rotor_exudyn.fem.element import strain_arrays
 from rotor_exudyn.fem.integrate import FullSystem, HhtStepper, IntegrationError
 from rotor_exudyn.fem.loads import concentrated_load, sectional_loads
 from rotor_exudyn.fem.mesh import FIELD, sweep_offset_m
-from rotor_exudyn.fem.model import FemModel, build_model, restoring_force
+from rotor_exudyn.fem.model import FemModel, build_model
 from rotor_exudyn.fem.reduction import ModalModel, modal_model
 from rotor_exudyn.fem.static import SteadyState, steady_state
 from rotor_exudyn.flight.damping import distributed_dampers, rigid_hinge_modes
@@ -274,15 +276,14 @@ class FemFormulation:
         steady = steady_state(model, collective_rad, self._mean_load(steady.q))
         self.steady = steady
         self._collective_0 = collective_rad
+        # The modal system's structural damping: beta K_U at the steady state it is linear about.
+        self._k_strain_steady = assemble_matrix(model.mesh, strain_arrays(model.mesh, steady.q, model.points).stiffness)
         if self.solver.modes is None:
             self._full = FullSystem(model, steady)
             load = self._full_coordinate_load
         else:
             corrections = [self._pitch_unit] + ([self._damper_unit] if np.any(self._damper_unit) else [])
             self._modal = modal_model(model, steady, self.solver.modes, corrections=corrections)
-            # The modal system's structural damping: Phi^T C_U Phi at the steady state it is linear about.
-            rates = np.array([restoring_force(model, steady.q, shape)[1] for shape in self._modal.basis.T])
-            self._modal_strain_damping = self._modal.basis.T @ rates.T
             self._projected = ModalLoads.of(self._modal, self._maps, model.points, self._sweep_m, self._damper_unit,
                                             self._pitch_unit)
             load = self._modal_coordinate_load
@@ -308,7 +309,7 @@ class FemFormulation:
             self._full.set_damping(span, beta)
             return self._full
         basis = self._modal.basis
-        extra = basis.T @ span @ basis + beta * self._modal_strain_damping
+        extra = basis.T @ (span + beta * self._k_strain_steady) @ basis
         return dataclasses.replace(self._modal, damping=self._modal.damping + extra)
 
     # --- loads ---------------------------------------------------------------------------------

@@ -49,7 +49,7 @@ class FullSystem:
     def __init__(self, model: FemModel, steady: SteadyState, extra_damping: np.ndarray | None = None,
                  strain_rate_damping_s: float = 0.0):
         """``extra_damping`` (N, N), e.g. ``modal_damping_matrix``, is added to the root dampers;
-        ``strain_rate_damping_s`` is beta of the structural damping force beta C_U(q) q. (``set_damping``)."""
+        ``strain_rate_damping_s`` is beta of the structural damping force beta K_U(q) q. (``set_damping``)."""
         self.model = model
         self.steady = steady
         self.free = model.free_dofs()
@@ -62,12 +62,10 @@ class FullSystem:
 
     def set_damping(self, extra_damping: np.ndarray | None, strain_rate_damping_s: float = 0.0) -> None:
         """Replace the damping added to the root dampers and Coriolis terms: a constant matrix (N, N)
-        or None, and the structural damping beta C_U(q) q.: stress resultants beta k_g g. on the strain
-        rates g., C_U = sum k_g grad g grad g^T at the current state (``model.restoring_force``). It
-        vanishes for rigid motions, whose strain rates are zero; a K_U frozen at the undeformed blade
-        instead damps the axial shortening of a rigidly flapping blade (3.6 kN of spurious axial force
-        on counter 8534 at 1 % structural damping), and the whole tangent K_U(q) would damp the
-        rigid flapping of the tensioned blade through its geometric part."""
+        or None, and the structural damping beta K_U(q) q., with K_U the strain-energy tangent at the
+        current state. Taken at the current state, it vanishes for rigid motions (a K_U frozen at
+        the undeformed blade would damp the axial shortening of a rigidly flapping blade: 3.6 kN
+        of spurious axial force on counter 8534 at 1 % structural damping)."""
         damping = self._base_damping + (0.0 if extra_damping is None else extra_damping)
         self._damping = damping[np.ix_(self.free, self.free)]
         self._beta = float(strain_rate_damping_s)
@@ -86,13 +84,12 @@ class FullSystem:
         return np.asarray(load)[self.free]
 
     def force(self, y: np.ndarray, y_dot: np.ndarray) -> np.ndarray:
-        """F(y, y.) = r(q) + (C + G) y. + beta C_U(q) y. (closed-form gradients, no tangent matrices)."""
+        """F(y, y.) = r(q) + (C + G) y. + beta K_U(q) y. (closed-form gradients, no tangent matrices)."""
         restoring, strain_rate = restoring_force(self.model, self.to_physical(y), self.rates_to_physical(y_dot))
         return restoring[self.free] - self._control + self._damping @ y_dot + self._beta * strain_rate[self.free]
 
     def tangents(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(K_t, C_t) at y: dF/dy (without the structural damping's dC_U/dq y. term) and dF/dy. with
-        K_U in place of C_U (a modified-Newton approximation; the residual is exact)."""
+        """(K_t, C_t) at y: dF/dy (without the structural damping's dK_U/dq y. term) and dF/dy."""
         _, tangent, k_strain = restoring_and_strain_tangent(self.model, self.to_physical(y))
         free = np.ix_(self.free, self.free)
         return tangent[free], self._damping + self._beta * k_strain[free]

@@ -145,10 +145,8 @@ def restoring_arrays(model: FemModel, q: np.ndarray) -> tuple[np.ndarray, np.nda
 
 
 def restoring_force(model: FemModel, q: np.ndarray, q_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(restoring (N,), C_U(q) q. (N,)): the restoring force of :class:`StateArrays` and the force of
-    stress resultants proportional to the strain rates, C_U = sum k_g grad g grad g^T the material
-    part of the strain-energy tangent (``energy.strain_energy_gradient``), without any tangent
-    matrix (residual evaluations): the
+    """(restoring (N,), K_U(q) q. (N,)): the restoring force of :class:`StateArrays` and the rate
+    of the strain-energy force along q., without any tangent matrix (residual evaluations): the
     closed-form gradients of strain energy and centrifugal potential at the Gauss points, both in
     the same field space, mapped with one sparse point map (two products in, two out)."""
     points = model.points
@@ -169,7 +167,7 @@ def restoring_force(model: FemModel, q: np.ndarray, q_dot: np.ndarray) -> tuple[
 
 def restoring_and_strain_tangent(model: FemModel, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(restoring, tangent, K_U): as ``restoring_arrays``, and the strain-energy tangent K_U(q)
-    alone (the iteration matrix of strain-rate damping uses it in place of its material part C_U)."""
+    alone (what strain-rate damping scales: K_U(q) q. is the rate of the strain-energy force)."""
     mesh = model.mesh
     strain = element.strain_arrays(mesh, q, model.points)
     f_cf, k_cf = element.centrifugal_arrays(mesh, q, model.points, model.omega_rad_s, model.precone_rad)
