@@ -14,24 +14,24 @@ import time
 from pathlib import Path
 
 from rotor_exudyn.airloads import load_flight_case
-from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
-from rotor_exudyn.flight import FlightSettings, TrimTarget, damper_force, flight_airloads
+from rotor_exudyn.fem.formulation import FemFormulation
+from rotor_exudyn.flight import FlightSettings, TrimTarget
 from rotor_exudyn.inputs import load_case
+from rotor_exudyn.run import MODAL_MODES, build_formulation
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "uh60a"
 
 
-def formulation(modes: int | None) -> tuple[FemFormulation, TrimTarget]:
+def formulation(name: str) -> tuple[FemFormulation, TrimTarget]:
+    """The "fem" or "modal" formulation of counter 8534, as ``rotor-exudyn run`` builds it."""
     case = load_case(DATA / "blade.toml")
     flight = load_flight_case(DATA / "c8534" / "case.toml")
-    inputs = FemInputs(flight_airloads(flight), damper_force(flight))
-    solver = FemSolverSettings(modes=modes)
-    return (FemFormulation(case, inputs, flight.spec.damping, FlightSettings(progress=False), solver),
-            TrimTarget.from_controls(flight.spec.controls))
+    model = build_formulation(name, case, flight, FlightSettings(progress=False), blades=1)
+    return model, TrimTarget.from_controls(flight.spec.controls)
 
 
-def seconds_per_revolution(modes: int | None, revolutions: int = 3) -> tuple[float, float]:
-    model, target = formulation(modes)
+def seconds_per_revolution(name: str, revolutions: int = 3) -> tuple[float, float]:
+    model, target = formulation(name)
     controls = model.initial_controls(target)
     for _ in range(2):
         model.advance_revolution(controls, 0.9)
@@ -42,7 +42,7 @@ def seconds_per_revolution(modes: int | None, revolutions: int = 3) -> tuple[flo
 
 
 def harmonic_balance_seconds(repeats: int = 5) -> tuple[float, int]:
-    model, target = formulation(10)
+    model, target = formulation("modal")
     model.harmonic_balance(target)          # builds the steady state and the modal model once
     times = []
     for _ in range(repeats):
@@ -63,10 +63,10 @@ def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--compare", action="store_true", help="also time a whole compare of counter 8534")
     args = parser.parse_args(argv)
-    full, iterations = seconds_per_revolution(None)
+    full, iterations = seconds_per_revolution("fem")
     print(f"full FEM: {full:.3f} s/rev ({iterations:.2f} Newton corrections per step)   target 0.5")
-    modal, _ = seconds_per_revolution(10)
-    print(f"modal FEM, HHT: {modal:.4f} s/rev   target 0.03")
+    modal, _ = seconds_per_revolution("modal")
+    print(f"modal FEM ({MODAL_MODES} modes), HHT: {modal:.4f} s/rev   target 0.03")
     balance, passes = harmonic_balance_seconds()
     print(f"modal FEM, harmonic balance 0-10/rev: {1e3 * balance:.1f} ms ({passes} passes)   target 50")
     if args.compare:

@@ -86,8 +86,11 @@ def comparison_summary(comparison: Comparison) -> dict:
     }
     for name, failure in comparison.failures.items():
         formulations[name] = {"wall_s": None, "revolutions": None, "converged": False, "failure": failure}
+    solutions = [run.solution for run in comparison.runs.values()]
     return {
         "case": comparison.case,
+        "synthetic_inputs": any(solution.synthetic_inputs for solution in solutions),
+        "inputs_provenance": solutions[0].provenance if solutions else None,
         "reference": comparison.reference,
         "formulations": formulations,
         "differences": [row.as_json() for row in comparison.differences if row.formulation != comparison.reference],
@@ -149,6 +152,10 @@ def _write_tables(comparison: Comparison, out: Path) -> list[Path]:
 def markdown_table(comparison: Comparison) -> str:
     """Peak to peak per station and load, each formulation's difference from the reference in %."""
     lines = [f"# {comparison.case}: formulations compared (reference {comparison.reference})", ""]
+    if comparison.runs:
+        solution = next(iter(comparison.runs.values())).solution
+        marker = "SYNTHETIC inputs (not flight data). " if solution.synthetic_inputs else ""
+        lines += [f"{marker}Inputs: {solution.provenance}", ""]
     for name, run in comparison.runs.items():
         solution = run.solution
         lines.append(f"- {name}: {'converged' if solution.converged else 'NOT CONVERGED'} after {solution.revolutions} "

@@ -102,6 +102,7 @@ def test_compare_writes_the_documented_json_tables_and_figures(tmp_path, capsys)
     document = json.loads((tmp_path / "compare.json").read_text())
     assert document == json.loads((out / "compare.json").read_text())
     assert set(document) >= {"case", "formulations", "differences"}
+    assert document["synthetic_inputs"] is True and "SYNTHETIC" in (out / "comparison.md").read_text()
     assert set(document["formulations"]) == {"multibody", "modal"}
     for entry in document["formulations"].values():
         assert set(entry) >= {"wall_s", "revolutions", "converged"} and entry["converged"] is False

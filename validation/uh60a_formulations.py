@@ -56,7 +56,9 @@ def summarise(flight_runs: dict) -> dict:
     """Per run: convergence and cost; per reference: each run's largest difference per load,
     relative to the reference's group scale (largest peak to peak of that load over the stations)."""
     loads = {name: run.solution.loads[0] for name, run in flight_runs.items()}
-    result = {"runs": {name: {"converged": run.solution.converged, "revolutions": run.solution.revolutions,
+    first = next(iter(flight_runs.values())).solution
+    result = {"inputs_provenance": first.provenance, "synthetic_inputs": first.synthetic_inputs,
+              "runs": {name: {"converged": run.solution.converged, "revolutions": run.solution.revolutions,
                               "wall_s": run.solution.wall_s, "s_per_rev": run.solution.wall_s / run.solution.revolutions}
                        for name, run in flight_runs.items()}}
     for reference in ("fem", "multibody 20"):
@@ -68,7 +70,7 @@ def summarise(flight_runs: dict) -> dict:
 
 
 def print_summary(flight_name: str, result: dict) -> None:
-    print(f"\n{flight_name}")
+    print(f"\n{flight_name}" + (" (SYNTHETIC inputs, not flight data)" if result["synthetic_inputs"] else ""))
     for name, run in result["runs"].items():
         print(f"  {name:13s} {'converged' if run['converged'] else 'NOT CONVERGED'} after {run['revolutions']:3d} revolutions, "
               f"{run['wall_s']:6.1f} s ({run['s_per_rev']:.2f} s/rev)")

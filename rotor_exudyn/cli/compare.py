@@ -12,11 +12,9 @@ from pathlib import Path
 from rotor_exudyn.atomic import atomic_folder, write_text_atomic
 from rotor_exudyn.cli.common import (
     EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK, EXIT_SOLVER, UsageError, check_output_dir, check_output_file,
-    positive_float, positive_int,
 )
-from rotor_exudyn.cli.run import DEFAULT_BLADE, DEFAULT_CASE
+from rotor_exudyn.cli.run import add_case_arguments, add_march_arguments, march_settings
 from rotor_exudyn.compare import comparison_summary, compare_formulations, largest_differences, write_comparison
-from rotor_exudyn.flight import FlightSettings
 from rotor_exudyn.run import FORMULATIONS, FlightRunInterrupted
 
 
@@ -30,20 +28,13 @@ def formulation_list(text: str) -> tuple[str, ...]:
 
 
 def add_cli(commands) -> None:
-    defaults = FlightSettings()
     compare = commands.add_parser("compare", help="one flight case on several formulations, with their differences (paper Fig. 13)")
-    compare.add_argument("case", nargs="?", type=Path, default=DEFAULT_CASE, help="flight case TOML [data/uh60a/c8534/case.toml]")
-    compare.add_argument("--blade", metavar="FILE", type=Path, default=DEFAULT_BLADE, help="rotor/blade case TOML [data/uh60a/blade.toml]")
+    add_case_arguments(compare)
     compare.add_argument("--formulations", metavar="LIST", default=",".join(FORMULATIONS),
                          help=f"comma-separated formulations; the multibody one is the reference [{','.join(FORMULATIONS)}]")
     compare.add_argument("--out", metavar="DIR", type=Path, required=True, help="output folder, replaced whole")
     compare.add_argument("--json", metavar="PATH", type=Path, help="also write the comparison JSON here [OUT/compare.json only]")
-    compare.add_argument("--max-revolutions", metavar="N", type=positive_int, default=defaults.max_revolutions,
-                         help=f"revolution cap of each run, >= 1 [{defaults.max_revolutions}]")
-    compare.add_argument("--tolerance", metavar="TOL", type=positive_float, default=defaults.periodic_tolerance,
-                         help=f"periodicity tolerance, > 0 [{defaults.periodic_tolerance:g}]")
-    compare.add_argument("--allow-thrust-mismatch", action="store_true",
-                         help="accept airloads whose thrust differs from the flight's weight by more than 30 %%")
+    add_march_arguments(compare)
     compare.set_defaults(handler=_compare)
 
 
@@ -52,7 +43,7 @@ def _compare(args) -> int:
     check_output_dir(args.out)
     if args.json is not None:
         check_output_file(args.json, "--json")
-    settings = FlightSettings(max_revolutions=args.max_revolutions, periodic_tolerance=args.tolerance)
+    settings = march_settings(args)
     try:
         comparison = compare_formulations(args.blade, args.case, names, settings, check_thrust_weight=not args.allow_thrust_mismatch)
     except FlightRunInterrupted as error:

@@ -23,20 +23,34 @@ DEFAULT_CASE = DATA / "c8534" / "case.toml"
 DEFAULT_BLADE = DATA / "blade.toml"
 
 
-def add_cli(commands) -> None:
+def add_case_arguments(parser) -> None:
+    """CASE and --blade, the two input files of a flight run (``run``, ``compare``)."""
+    parser.add_argument("case", nargs="?", type=Path, default=DEFAULT_CASE, help="flight case TOML [data/uh60a/c8534/case.toml]")
+    parser.add_argument("--blade", metavar="FILE", type=Path, default=DEFAULT_BLADE, help="rotor/blade case TOML [data/uh60a/blade.toml]")
+
+
+def add_march_arguments(parser) -> None:
+    """--max-revolutions, --tolerance and --allow-thrust-mismatch (read back by ``march_settings``)."""
     defaults = FlightSettings()
+    parser.add_argument("--max-revolutions", metavar="N", type=positive_int, default=defaults.max_revolutions,
+                        help=f"revolution cap, >= 1 [{defaults.max_revolutions}]")
+    parser.add_argument("--tolerance", metavar="TOL", type=positive_float, default=defaults.periodic_tolerance,
+                        help=f"periodicity tolerance, > 0 [{defaults.periodic_tolerance:g}]")
+    parser.add_argument("--allow-thrust-mismatch", action="store_true",
+                        help="accept airloads whose thrust differs from the flight's weight by more than 30 %% (recorded in summary.json)")
+
+
+def march_settings(args) -> FlightSettings:
+    return FlightSettings(max_revolutions=args.max_revolutions, periodic_tolerance=args.tolerance)
+
+
+def add_cli(commands) -> None:
     run = commands.add_parser("run", help="structural loads of a flight case (default: UH-60A counter 8534 on the multibody blade)")
-    run.add_argument("case", nargs="?", type=Path, default=DEFAULT_CASE, help="flight case TOML [data/uh60a/c8534/case.toml]")
-    run.add_argument("--blade", metavar="FILE", type=Path, default=DEFAULT_BLADE, help="rotor/blade case TOML [data/uh60a/blade.toml]")
+    add_case_arguments(run)
     run.add_argument("--formulation", choices=FORMULATIONS, default="multibody", help="structural formulation: multibody (Exudyn), fem (full classical FEM), modal (10-mode FEM) [multibody]")
     run.add_argument("--out", metavar="DIR", type=Path, default=Path("results/uh60a_c8534"), help="output folder, replaced whole [results/uh60a_c8534]")
     run.add_argument("--json", metavar="PATH", type=Path, help="also write the JSON summary here [OUT/summary.json only]")
-    run.add_argument("--max-revolutions", metavar="N", type=positive_int, default=defaults.max_revolutions,
-                     help=f"revolution cap, >= 1 [{defaults.max_revolutions}]")
-    run.add_argument("--tolerance", metavar="TOL", type=positive_float, default=defaults.periodic_tolerance,
-                     help=f"periodicity tolerance, > 0 [{defaults.periodic_tolerance:g}]")
-    run.add_argument("--allow-thrust-mismatch", action="store_true",
-                     help="accept airloads whose thrust differs from the flight's weight by more than 30 %% (recorded in summary.json)")
+    add_march_arguments(run)
     run.set_defaults(handler=_run)
 
 
@@ -44,7 +58,7 @@ def _run(args) -> int:
     check_output_dir(args.out)
     if args.json is not None:
         check_output_file(args.json, "--json")
-    settings = FlightSettings(max_revolutions=args.max_revolutions, periodic_tolerance=args.tolerance)
+    settings = march_settings(args)
     try:
         run = run_flight(args.blade, args.case, args.formulation, settings, check_thrust_weight=not args.allow_thrust_mismatch)
     except FlightRunError as error:

@@ -339,14 +339,9 @@ class FemFormulation:
 
     def _airload_vector(self, psi: float, q: np.ndarray) -> np.ndarray:
         """Consistent nodal airloads (N,) at azimuth psi on the blade at state q."""
-        return self._airload_vectors(np.array([psi]), q[None, :])[0]
-
-    def _airload_vectors(self, psi: np.ndarray, q: np.ndarray) -> np.ndarray:
-        """Consistent nodal airloads (S, N) at azimuths psi (S,) on states q (S, N), by virtual work
-        (``fem.loads.distributed_loads``, here with the point maps so that S states cost one product)."""
         if self._airloads is None:
-            return np.zeros((len(psi), self.model.dof_count))
-        return self._nodal_airloads(np.array([self._section_airloads(a) for a in psi]), q)
+            return np.zeros(self.model.dof_count)
+        return self._nodal_airloads(self._section_airloads(psi)[None], q[None, :])[0]
 
     def _section_airloads(self, psi: float) -> np.ndarray:
         """The section airloads (3, P) at azimuth psi. The march's azimuths repeat every revolution
@@ -362,7 +357,8 @@ class FemFormulation:
         return cached
 
     def _nodal_airloads(self, sections: np.ndarray, q: np.ndarray) -> np.ndarray:
-        """(S, N) nodal airloads from section loads (S, 3, P) on states q (S, N)."""
+        """(S, N) nodal airloads from section loads (S, 3, P) on states q (S, N), by virtual work
+        (``fem.loads.distributed_loads``, here with the point maps so that S states cost one product)."""
         f_y, f_z, m_x = sections[:, 0], sections[:, 1], sections[:, 2] + sections[:, 1] * self._sweep_m
         theta = self.model.points.twist_rad + q @ self._maps.phi.T        # section angle at the points
         c, s = np.cos(theta), np.sin(theta)
@@ -436,7 +432,7 @@ class FemFormulation:
         operators = [np.linalg.inv(-wn**2 * system.mass + 1j * wn * system.damping + system.stiffness) for wn in w]
         eta = np.zeros((steps, system.size))
         damper = np.array([self._damper(a) for a in psi])
-        sections = None if self._airloads is None else np.array([self._airloads(a) for a in psi])
+        sections = None if self._airloads is None else np.array([self._section_airloads(a) for a in psi])
         projected = self._projected
         change = np.inf
         for iteration in range(1, max_iterations + 1):

@@ -256,12 +256,12 @@ class HhtStepper:
         system, alpha, beta, gamma = self.system, self.alpha, self.beta, self.gamma
         y, v, a = self.y, self.v, self.a
         if self._inverse is None or self._factored_for != h:
-            k, c = system.tangents(y)
-            self._inverse = np.linalg.inv(self.mass / (beta * h * h) + (1.0 + alpha) * (k + gamma / (beta * h) * c))
+            k, self._linear_damping = system.tangents(y)
+            self._inverse = np.linalg.inv(self.mass / (beta * h * h) + (1.0 + alpha) * (k + gamma / (beta * h) * self._linear_damping))
             self._factored_for = h
         t_next = self.t + h
         predictor = y + h * v + h * h * (0.5 - beta) * a
-        _, damping = system.tangents(y)
+        damping = self._linear_damping
         history = -alpha * self.load + alpha * self.force
         constant = (history + self.mass @ predictor / (beta * h * h)
                     + (1.0 + alpha) * (damping @ (gamma / (beta * h) * predictor - v - h * (1.0 - gamma) * a)))
