@@ -2,8 +2,9 @@
 
 Targets: full FEM at most 0.5 s per revolution, modal HHT at most 0.03 s per revolution, the modal
 harmonic balance at most 50 ms, a ``compare`` of one flight (three formulations) under a minute.
-Each revolution is timed after two revolutions of start-up, under the settling damping, with the
-controls at the trim's first guess (the cost per revolution does not depend on the trim).
+Each of 7 revolutions is timed after two revolutions of start-up, under the settling damping, with
+the controls at the trim's first guess (the cost per revolution does not depend on the trim); the
+median is printed, with the range (this VM's timings scatter by up to 40 %).
 
     .venv/bin/python bench/bench_fem_flight.py [--compare]
 """
@@ -12,6 +13,8 @@ from __future__ import annotations
 import argparse
 import time
 from pathlib import Path
+
+import numpy as np
 
 from rotor_exudyn.airloads import load_flight_case
 from rotor_exudyn.fem.formulation import FemFormulation
@@ -30,15 +33,18 @@ def formulation(name: str) -> tuple[FemFormulation, TrimTarget]:
     return model, TrimTarget.from_controls(flight.spec.controls)
 
 
-def seconds_per_revolution(name: str, revolutions: int = 3) -> tuple[float, float]:
+def seconds_per_revolution(name: str, revolutions: int = 7) -> tuple[float, float, float, float]:
+    """(median, min, max) wall time of one revolution [s], and the Newton corrections per step."""
     model, target = formulation(name)
     controls = model.initial_controls(target)
     for _ in range(2):
         model.advance_revolution(controls, 0.9)
-    start = time.perf_counter()
+    times = []
     for _ in range(revolutions):
+        start = time.perf_counter()
         model.advance_revolution(controls, 0.9)
-    return (time.perf_counter() - start) / revolutions, model.newton_iterations_per_step
+        times.append(time.perf_counter() - start)
+    return float(np.median(times)), min(times), max(times), model.newton_iterations_per_step
 
 
 def harmonic_balance_seconds(repeats: int = 5) -> tuple[float, int]:
@@ -63,10 +69,11 @@ def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--compare", action="store_true", help="also time a whole compare of counter 8534")
     args = parser.parse_args(argv)
-    full, iterations = seconds_per_revolution("fem")
-    print(f"full FEM: {full:.3f} s/rev ({iterations:.2f} Newton corrections per step)   target 0.5")
-    modal, _ = seconds_per_revolution("modal")
-    print(f"modal FEM ({MODAL_MODES} modes), HHT: {modal:.4f} s/rev   target 0.03")
+    full, fastest, slowest, iterations = seconds_per_revolution("fem")
+    print(f"full FEM: {full:.3f} s/rev median of 7 ({fastest:.3f}-{slowest:.3f}; {iterations:.2f} Newton corrections "
+          f"per step)   target 0.5")
+    modal, fastest, slowest, _ = seconds_per_revolution("modal")
+    print(f"modal FEM ({MODAL_MODES} modes), HHT: {modal:.4f} s/rev median of 7 ({fastest:.4f}-{slowest:.4f})   target 0.03")
     balance, passes = harmonic_balance_seconds()
     print(f"modal FEM, harmonic balance 0-10/rev: {1e3 * balance:.1f} ms ({passes} passes)   target 50")
     if args.compare:

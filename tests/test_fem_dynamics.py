@@ -131,3 +131,57 @@ def test_harmonics_of_the_damped_periodic_response_match_the_frequency_domain_so
     assert computed.amplitude[3] == pytest.approx(amplitude, rel=1e-3)
     assert computed.phase_rad[3] == pytest.approx(np.angle(reference[0] + 1j * reference[1]), abs=2e-3)
     assert np.all(computed.amplitude[[1, 2, 4, 5, 6]] < 1e-3 * amplitude)
+
+
+class _Oscillator:
+    """m y.. + c y. + k y = f(t), one DOF, for the stepper alone (the system protocol of ``integrate``)."""
+
+    def __init__(self, damping, linear):
+        self.damping, self.is_linear = damping, linear
+
+    def mass_matrix(self):
+        return np.eye(1)
+
+    def initial_coordinates(self):
+        return np.array([1.0])
+
+    def force(self, y, y_dot):
+        return 4.0 * y + self.damping * y_dot
+
+    def tangents(self, y, y_dot):
+        return np.array([[4.0]]), np.array([[self.damping]])
+
+
+@pytest.mark.parametrize("linear", [False, True])
+def test_a_damping_change_leaves_no_lasting_error(linear):
+    """A step of the damping mid-march (what the flight's settling phases do). The stepper keeps
+    the state, acceleration and force balance of the last step, which costs the step across the
+    change first-order accuracy; the error it starts decays with the transient. Long after it
+    (18 s at a decay rate of 0.4 /s), the march converges at second order onto the exact
+    piecewise solution (scipy's adaptive integrator at 1e-12)."""
+    from scipy.integrate import solve_ivp
+
+    from rotor_exudyn.fem.integrate import HhtStepper
+
+    load = lambda t, y: np.array([np.sin(3.0 * t)])  # noqa: E731
+    before, after, switch, end = 2.0, 0.8, 2.0, 20.0
+
+    state = [1.0, 0.0]
+    for c, (t0, t1) in ((before, (0.0, switch)), (after, (switch, end))):
+        rhs = lambda t, x, c=c: [x[1], np.sin(3.0 * t) - c * x[1] - 4.0 * x[0]]  # noqa: E731
+        state = solve_ivp(rhs, (t0, t1), state, rtol=1e-12, atol=1e-14).y[:, -1]
+
+    errors = []
+    for steps in (1000, 2000):
+        h = end / steps
+        system = _Oscillator(before, linear)
+        stepper = HhtStepper(system, load, 0.0, alpha=-0.1, tolerance=1e-10)
+        for k in range(steps):
+            if k == round(switch / h):
+                system.damping = after
+                stepper.refresh()
+            stepper.step(h)
+        errors.append(abs(stepper.y[0] - state[0]))
+    # the forced response's amplitude is 0.18; HHT's phase error at h = 0.01 s is about 3e-4 of it
+    assert errors[1] < 1e-4
+    assert np.log2(errors[0] / errors[1]) == pytest.approx(2.0, abs=0.1)

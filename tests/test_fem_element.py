@@ -189,3 +189,30 @@ def test_the_residual_path_gives_the_tangent_path_force_and_strain_rate():
         residual, strain_rate = restoring_force(model, q, q_dot)
         assert np.abs(residual - restoring).max() <= 1e-12 * np.abs(restoring).max()
         assert np.abs(strain_rate - k_strain @ q_dot).max() <= 1e-12 * np.abs(strain_rate).max()
+
+
+def test_complex_step_tangents_equal_the_jets_and_differentiate_the_strain_rate():
+    """``restoring_tangents`` (complex step of the closed-form gradients, what the HHT iteration
+    matrix uses) against the jets' tangent and K_U to round-off, with precone; and its R =
+    d(K_U(q) q.)/dq against central differences of the strain rate along a random direction (step
+    1e-5: the round-off of the difference, about 1e-16 |K_U q.| / 1e-5, is some 5e-13 of the
+    largest entry; the truncation error is smaller)."""
+    from rotor_exudyn.fem import build_model, steady_state
+    from rotor_exudyn.fem.model import restoring_and_strain_tangent, restoring_force, restoring_tangents
+    from rotor_exudyn.inputs import load_case
+
+    base = build_model(load_case(Path(__file__).resolve().parent.parent / "data" / "uh60a" / "blade.toml"))
+    rng = np.random.default_rng(5)
+    for precone in (0.0, 0.04):
+        model = dataclasses.replace(base, precone_rad=precone)
+        q = steady_state(model, np.radians(12.0)).q + 1e-2 * rng.standard_normal(model.dof_count)
+        q_dot = rng.standard_normal(model.dof_count)
+        _, tangent_ref, k_strain_ref = restoring_and_strain_tangent(model, q)
+        tangent, k_strain, k_rate = restoring_tangents(model, q, q_dot)
+        assert np.abs(tangent - tangent_ref).max() <= 1e-12 * np.abs(tangent_ref).max()
+        assert np.abs(k_strain - k_strain_ref).max() <= 1e-12 * np.abs(k_strain_ref).max()
+        direction, step = rng.standard_normal(model.dof_count), 1e-5
+        ahead = restoring_force(model, q + step * direction, q_dot)[1]
+        behind = restoring_force(model, q - step * direction, q_dot)[1]
+        difference = (ahead - behind) / (2.0 * step)
+        assert np.abs(k_rate @ direction - difference).max() <= 3e-12 * np.abs(difference).max()

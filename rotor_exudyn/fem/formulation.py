@@ -70,8 +70,9 @@ class FemSolverSettings:
     elements : element count (None: the blade file's)
     alpha : HHT parameter in [-1/3, 0]
     newton_tolerance : Newton residual relative to the step's largest force term; on counter 8534
-        1e-5 moves every station load and the pitch-link load by at most 3e-6 of its peak to peak
-        against 1e-7, with 1.83 Newton corrections per step against 2.58 (3e-5 and 1e-4: 1.74, 1.73)
+        1e-5 moves every station load and the pitch-link load by at most 1.5e-6 of its group's peak
+        to peak against 1e-7, with 2.01 Newton corrections per step over the march against 2.71
+        (3e-5 and 1e-4: 1.95, 1.91)
     """
 
     modes: int | None = None
@@ -215,6 +216,7 @@ class FemFormulation:
         self._flap_unit, self._lag_unit = span_damping_matrices(self.model)
         self._prepare_loads()
         self.steady: SteadyState | None = None
+        self._moments_at: SteadyState | None = None
         self._stepper: HhtStepper | None = None
         self._controls = np.zeros(3)
         self._settling: float | None = None
@@ -466,21 +468,32 @@ class FemFormulation:
 
     def _section_moments(self, q: np.ndarray):
         """Station moments of the states q (nt, N). The modal FEM takes them linearised about the
-        steady state, M(q_0) + dM/dq (q - q_0) (a central difference along q - q_0, exact to
-        1e-8 relative): its state is a linear perturbation, and the nonlinear curvature formula
-        would turn the flap curvature of the steady section axes through the cyclic pitch into
-        chord curvature times the ten times stiffer EI_lag (on counter 8534, a 0.8 R chord moment
-        six times the full FEM's)."""
+        steady state, M(q_0) + dM/dq (q - q_0): its state is a linear perturbation, and the
+        nonlinear curvature formula would turn the flap curvature of the steady section axes
+        through the cyclic pitch into chord curvature times the ten times stiffer EI_lag (on
+        counter 8534, a 0.8 R chord moment six times the full FEM's)."""
         if self.solver.modes is None:
             return sectional_loads(self.model, q, self.stations_m)
-        q_0 = self.steady.q
-        step = 1e-4
-        ahead = sectional_loads(self.model, q_0 + step * (q - q_0), self.stations_m)
-        behind = sectional_loads(self.model, q_0 - step * (q - q_0), self.stations_m)
-        centre = sectional_loads(self.model, q_0, self.stations_m)
-        linear = {name: getattr(centre, name) + (getattr(ahead, name) - getattr(behind, name)) / (2.0 * step)
-                  for name in ("axial_N", "flap_moment_Nm", "chord_moment_Nm", "torsion_Nm")}
-        return dataclasses.replace(centre, **linear)
+        centre, gradients = self._moment_linearisation()
+        offset = q - self.steady.q
+        return dataclasses.replace(centre, **{name: getattr(centre, name) + offset @ gradient
+                                              for name, gradient in gradients.items()})
+
+    def _moment_linearisation(self):
+        """(station loads at q_0, {moment: dM/dq (N, stations)}) of the modal FEM's steady state,
+        by central differences along every DOF (the loads are smooth in q: exact to about 1e-9
+        relative), computed once per steady state."""
+        if self._moments_at is not self.steady:
+            q_0 = self.steady.q
+            step = 1e-6
+            basis = step * np.eye(q_0.size)
+            ahead = sectional_loads(self.model, q_0 + basis, self.stations_m)
+            behind = sectional_loads(self.model, q_0 - basis, self.stations_m)
+            gradients = {name: (getattr(ahead, name) - getattr(behind, name)) / (2.0 * step)
+                         for name in ("axial_N", "flap_moment_Nm", "chord_moment_Nm", "torsion_Nm")}
+            self._moments = (sectional_loads(self.model, q_0, self.stations_m), gradients)
+            self._moments_at = self.steady
+        return self._moments
 
     def _blade_loads(self, q: np.ndarray, q_dot: np.ndarray, control_rad: np.ndarray) -> BladeLoads:
         """``BladeLoads`` from the states of the revolution's steps t_k + h .. t_k + T."""

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from rotor_exudyn.fem.model import FemModel, damping_matrix, restoring_and_strain_tangent, restoring_force, state_arrays
+from rotor_exudyn.fem.model import FemModel, damping_matrix, restoring_force, restoring_tangents, state_arrays
 from rotor_exudyn.fem.static import SteadyState
 
 # Polynomial extrapolation of the acceleration from the last 1-3 steps (newest first): the first
@@ -88,15 +88,16 @@ class FullSystem:
         restoring, strain_rate = restoring_force(self.model, self.to_physical(y), self.rates_to_physical(y_dot))
         return restoring[self.free] - self._control + self._damping @ y_dot + self._beta * strain_rate[self.free]
 
-    def tangents(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(K_t, C_t) at y: dF/dy (without the structural damping's dK_U/dq y. term) and dF/dy."""
-        _, tangent, k_strain = restoring_and_strain_tangent(self.model, self.to_physical(y))
+    def tangents(self, y: np.ndarray, y_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(K_t, C_t) at (y, y.): dF/dy, with the structural damping's d(K_U(q) y.)/dq, and dF/dy."""
+        tangent, k_strain, k_rate = restoring_tangents(self.model, self.to_physical(y), self.rates_to_physical(y_dot))
         free = np.ix_(self.free, self.free)
-        return tangent[free], self._damping + self._beta * k_strain[free]
+        return tangent[free] + self._beta * k_rate[free], self._damping + self._beta * k_strain[free]
 
     def to_physical(self, y: np.ndarray) -> np.ndarray:
         y = np.asarray(y)
-        q = np.broadcast_to(self._q, y.shape[:-1] + self._q.shape).copy()
+        q = np.empty(y.shape[:-1] + self._q.shape)
+        q[...] = self._q
         q[..., self.free] = y
         return q
 
@@ -193,22 +194,36 @@ class HhtStepper:
         self.t = t0
         self.y = system.initial_coordinates()
         self.v = np.zeros_like(self.y)
-        self._factors = None
         self._factored_for = None
+        self._trend, self._trend_h = [], None
+        self.imbalance = system.force(self.y, self.v) - load_fn(t0, self.y)
+        self.a = scipy.linalg.solve(self.mass, -self.imbalance, assume_a="sym")
         self.refresh()
 
     def refresh(self) -> None:
-        """Re-evaluate force, load and acceleration at the current state (after a damping change)."""
-        system = self.system
-        self.load = self.load_fn(self.t, self.y)
-        self.force = system.force(self.y, self.v)
-        self.a = scipy.linalg.solve(self.mass, self.load - self.force, assume_a="sym")
+        """Take up a change of the system (its damping) from the next step on.
+
+        The state, the acceleration and the force balance of the last step are kept: the march
+        is HHT for a system whose damping jumps between t_n and t_{n+1}. That costs the step
+        across the jump first-order accuracy, an error that decays with the transient it starts
+        (the flight's settling damping changes only while the march settles). Restarting instead
+        with the acceleration of the equation of motion at the new damping, M a = f - F, keeps
+        second order but brings back the high-frequency content that HHT has damped out of the
+        stiff axial modes: on counter 8534 it raised the acceleration norm from 1e3 to 3e4 when
+        the settling damping halved, and the next step's Newton iteration stalled.
+        """
         self._factors = None
         self._inverse = None
-        self._past_a, self._past_h = [], None
+        self._contraction = None
 
     def step(self, h: float) -> int:
-        """Advance by h [s]; returns the Newton iterations taken."""
+        """Advance by h [s]; returns the Newton corrections taken.
+
+        A step ends when the residual is within the tolerance, or when the correction just applied
+        is predicted to bring it there: the residual times the contraction of the modified-Newton
+        iteration observed in this step (or the last one). That saves the residual evaluation
+        that would only confirm convergence, one per step in most steps.
+        """
         if self.system.is_linear:
             return self._linear_step(h)
         system, alpha, beta, gamma = self.system, self.alpha, self.beta, self.gamma
@@ -216,9 +231,11 @@ class HhtStepper:
         t_next = self.t + h
         predictor = y + h * v + h * h * (0.5 - beta) * a
         y_next = predictor + beta * h * h * self._acceleration_guess(h)
-        history = -alpha * self.load + alpha * self.force
+        history = alpha * self.imbalance
         fresh = False
         previous = np.inf
+        corrections = 0
+        contraction = self._contraction
         for iteration in range(1, MAX_NEWTON + 1):
             a_next = (y_next - predictor) / (beta * h * h)
             v_next = v + h * ((1.0 - gamma) * a + gamma * a_next)
@@ -231,22 +248,31 @@ class HhtStepper:
             norm = _norm(residual)
             if not np.isfinite(norm):
                 break
-            if iteration > 1 and norm <= self.tolerance * scale:
+            if norm <= self.tolerance * scale:
                 break
-            slow = iteration > self.REFACTOR_AFTER or norm > previous
+            if corrections and not fresh:
+                contraction = norm / previous
+            slow = corrections >= self.REFACTOR_AFTER or norm > previous
             if self._factors is None or self._factored_for != h or (slow and not fresh):
-                self._factor(y_next, h)
-                fresh = True
+                self._factor(y_next, v_next, h)
+                fresh, contraction = True, None
             previous = norm
             # (finite: checked above)
             y_next = y_next - scipy.linalg.lu_solve(self._factors, residual, check_finite=False)
+            corrections += 1
+            if contraction is not None and contraction * norm <= self.tolerance * scale:
+                a_next = (y_next - predictor) / (beta * h * h)
+                v_next = v + h * ((1.0 - gamma) * a + gamma * a_next)
+                norm = contraction * norm
+                break
         if not (np.isfinite(norm) and norm <= self.tolerance * scale):
             raise IntegrationError(f"HHT step to t = {t_next:.6g} s did not converge in {iteration} Newton iterations "
                                    f"(|r| = {norm:.3g}, scale {scale:.3g})")
-        if iteration - 1 > self.REFACTOR_AFTER:
+        if corrections > self.REFACTOR_AFTER:
             self._factors = None   # slow convergence: a fresh matrix for the next step
-        self._advance(h, y_next, v_next, a_next, force_next, load_next)
-        return iteration - 1
+        self._contraction = None if self._factors is None else contraction
+        self._advance(h, y_next, v_next, a_next, history)
+        return corrections
 
     def _linear_step(self, h: float) -> int:
         """The step of a linear system: J y_{n+1} = (1 + alpha) L(t_{n+1}, y_{n+1}) + c_n with the
@@ -256,13 +282,13 @@ class HhtStepper:
         system, alpha, beta, gamma = self.system, self.alpha, self.beta, self.gamma
         y, v, a = self.y, self.v, self.a
         if self._inverse is None or self._factored_for != h:
-            k, self._linear_damping = system.tangents(y)
+            k, self._linear_damping = system.tangents(y, v)
             self._inverse = np.linalg.inv(self.mass / (beta * h * h) + (1.0 + alpha) * (k + gamma / (beta * h) * self._linear_damping))
             self._factored_for = h
         t_next = self.t + h
         predictor = y + h * v + h * h * (0.5 - beta) * a
         damping = self._linear_damping
-        history = -alpha * self.load + alpha * self.force
+        history = alpha * self.imbalance
         constant = (history + self.mass @ predictor / (beta * h * h)
                     + (1.0 + alpha) * (damping @ (gamma / (beta * h) * predictor - v - h * (1.0 - gamma) * a)))
         load = self.load_fn(t_next, predictor + beta * h * h * self._acceleration_guess(h))
@@ -282,23 +308,25 @@ class HhtStepper:
                                    f"{iteration} passes (|r| = {norm:.3g}, scale {scale:.3g})")
         a_next = (y_next - predictor) / (beta * h * h)
         v_next = v + h * ((1.0 - gamma) * a + gamma * a_next)
-        self._advance(h, y_next, v_next, a_next, system.force(y_next, v_next), load_next)
+        self._advance(h, y_next, v_next, a_next, history)
         return iteration
 
     def _acceleration_guess(self, h: float) -> np.ndarray:
-        """The acceleration extrapolated from the last steps (``EXTRAPOLATION``): the first guess."""
-        history_a = [self.a] + self._past_a if self._past_h == h else [self.a]
-        weights = EXTRAPOLATION[len(history_a) - 1]
-        return sum(w * past for w, past in zip(weights, history_a))
+        """The acceleration extrapolated from the last steps of this size (``EXTRAPOLATION``): the first guess."""
+        if self._trend_h != h or not self._trend:
+            return self.a
+        return sum(w * past for w, past in zip(EXTRAPOLATION[len(self._trend) - 1], self._trend))
 
-    def _advance(self, h, y_next, v_next, a_next, force_next, load_next) -> None:
-        self._past_a = ([self.a] + self._past_a)[: len(EXTRAPOLATION) - 1] if self._past_h == h else [self.a]
-        self._past_h = h
+    def _advance(self, h, y_next, v_next, a_next, history) -> None:
+        """Take the step. F - f at the new state follows from the step's equation, which the state
+        satisfies to the tolerance: (1 + alpha)(F - f)_{n+1} = -M a_{n+1} + alpha (F - f)_n."""
+        self._trend = ([a_next] + self._trend)[: len(EXTRAPOLATION)] if self._trend_h == h else [a_next]
+        self._trend_h = h
+        self.imbalance = (history - self.mass @ a_next) / (1.0 + self.alpha)
         self.t, self.y, self.v, self.a = self.t + h, y_next, v_next, a_next
-        self.force, self.load = force_next, load_next
 
-    def _factor(self, y, h) -> None:
-        k_t, c_t = self.system.tangents(y)
+    def _factor(self, y, v, h) -> None:
+        k_t, c_t = self.system.tangents(y, v)
         beta, gamma, alpha = self.beta, self.gamma, self.alpha
         jacobian = self.mass / (beta * h * h) + (1.0 + alpha) * (k_t + gamma / (beta * h) * c_t)
         self._factors = scipy.linalg.lu_factor(jacobian)

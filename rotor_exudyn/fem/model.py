@@ -14,6 +14,7 @@ steady state), G the gyroscopic (Coriolis) matrix, C and K_root the root dampers
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -72,6 +73,28 @@ class FemModel:
         """(B, B^T), B (P 10, N) sparse: q to all ten fields (``mesh.FIELDS``) at the Gauss points."""
         matrix = element.point_field_matrix(self.mesh, list(range(len(FIELDS))))
         return matrix, matrix.T.tocsr()
+
+    @cached_property
+    def repeated_points(self) -> dict[int, PointProperties]:
+        """The Gauss-point data with every point repeated n times, n = 6 and 7 (one copy per
+        perturbed field of the complex-step tangents, ``restoring_tangents``)."""
+        names = [field.name for field in dataclasses.fields(PointProperties)]
+        return {n: PointProperties(**{name: np.repeat(getattr(self.points, name), n) for name in names})
+                for n in (len(element.KINEMATIC_FIELDS), len(element.STRAIN_FIELDS))}
+
+    @cached_property
+    def _matrix_scatter(self) -> np.ndarray:
+        """Flat global index (n 15 15,) of every element-matrix entry, for ``assemble_matrices``."""
+        dofs = self.mesh.element_dofs
+        return (dofs[:, :, None] * self.dof_count + dofs[:, None, :]).ravel()
+
+    def assemble_matrices(self, element_matrices: np.ndarray) -> np.ndarray:
+        """Global dense matrices (k, N, N) from k sets of element matrices (k, n, 15, 15) in one
+        ``bincount`` (several times faster than ``np.add.at``)."""
+        size = self.dof_count * self.dof_count
+        k = element_matrices.shape[0]
+        index = (np.arange(k)[:, None] * size + self._matrix_scatter[None, :]).ravel()
+        return np.bincount(index, weights=element_matrices.ravel(), minlength=k * size).reshape(k, self.dof_count, self.dof_count)
 
     @cached_property
     def root_stiffness(self) -> np.ndarray:
@@ -152,22 +175,23 @@ def restoring_force(model: FemModel, q: np.ndarray, q_dot: np.ndarray) -> tuple[
     points = model.points
     forward, adjoint = model.point_map
     count = points.x_m.size
-    z, z_dot = (forward @ q).reshape(count, -1), (forward @ q_dot).reshape(count, -1)
+    fields = (forward @ np.column_stack((q, q_dot))).reshape(count, -1, 2)
+    z, z_dot = fields[..., 0], fields[..., 1]
     strain, kinematic = element.STRAIN_FIELDS, element.KINEMATIC_FIELDS
     grad, rate = energy.strain_energy_gradient(z[:, strain], z_dot[:, strain], points)
-    field_force = np.zeros_like(z)
-    field_rate = np.zeros_like(z)
-    field_force[:, strain] = grad
-    field_force[:, kinematic] -= energy.centrifugal_potential_gradient(z[:, kinematic], points, model.omega_rad_s, model.precone_rad)
-    field_rate[:, strain] = rate
-    weight = points.weight_m[:, None]
-    restoring = adjoint @ (weight * field_force).ravel() + model.root_stiffness @ q
-    return restoring, adjoint @ (weight * field_rate).ravel()
+    field_loads = np.zeros_like(fields)
+    field_loads[:, strain, 0] = grad
+    field_loads[:, kinematic, 0] -= energy.centrifugal_potential_gradient(z[:, kinematic], points, model.omega_rad_s, model.precone_rad)
+    field_loads[:, strain, 1] = rate
+    field_loads *= points.weight_m[:, None, None]
+    restoring, strain_rate = (adjoint @ field_loads.reshape(-1, 2)).T
+    return restoring + model.root_stiffness @ q, strain_rate
 
 
 def restoring_and_strain_tangent(model: FemModel, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(restoring, tangent, K_U): as ``restoring_arrays``, and the strain-energy tangent K_U(q)
-    alone (what strain-rate damping scales: K_U(q) q. is the rate of the strain-energy force)."""
+    alone (what strain-rate damping scales: K_U(q) q. is the rate of the strain-energy force).
+    From the second-order jets: the reference for ``restoring_tangents``."""
     mesh = model.mesh
     strain = element.strain_arrays(mesh, q, model.points)
     f_cf, k_cf = element.centrifugal_arrays(mesh, q, model.points, model.omega_rad_s, model.precone_rad)
@@ -175,6 +199,47 @@ def restoring_and_strain_tangent(model: FemModel, q: np.ndarray) -> tuple[np.nda
     k_strain = assemble_matrix(mesh, strain.stiffness)
     return (assemble_vector(mesh, strain.force - f_cf) + k_root @ q,
             k_strain + assemble_matrix(mesh, k_cf) + k_root, k_strain)
+
+
+# Complex step: d f / d z_k = Im f(z + i h e_k) / h, exact to round-off for any h this small.
+COMPLEX_STEP = 1e-30
+
+
+def restoring_tangents(model: FemModel, q: np.ndarray, q_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(K_t, K_U, R) (N, N) at (q, q.): the restoring tangent d(restoring)/dq, the strain-energy
+    tangent K_U(q), and R = d(K_U(q) q.)/dq, the tangent of the strain-rate force.
+
+    The closed-form point gradients of ``restoring_force`` are differentiated by complex step,
+    every field of every Gauss point at once (7 strain and 6 kinematic fields a point), and
+    summed into element matrices B^T (w H) B. Equal to the jets' ``restoring_and_strain_tangent``
+    to round-off, and cheaper.
+    """
+    mesh, points = model.mesh, model.points
+    n, g = mesh.gauss_x_m.shape
+    forward, _ = model.point_map
+    z, z_dot = (forward @ q).reshape(n * g, -1), (forward @ q_dot).reshape(n * g, -1)
+    strain, kinematic = element.STRAIN_FIELDS, element.KINEMATIC_FIELDS
+    rate_at = np.repeat(z_dot[:, strain], len(strain), axis=0)
+    d_gradient, d_rate = _complex_step(lambda zc, p: energy.strain_energy_gradient(zc, rate_at, p),
+                                       z[:, strain], model.repeated_points[len(strain)])
+    d_centrifugal, = _complex_step(lambda zc, p: (energy.centrifugal_potential_gradient(zc, p, model.omega_rad_s,
+                                                                                          model.precone_rad),),
+                                   z[:, kinematic], model.repeated_points[len(kinematic)])
+    weight = points.weight_m[:, None, None]
+    b_strain, b_kinematic = mesh.field_map[:, :, strain, :], mesh.field_map[:, :, kinematic, :]
+    blocks = np.stack([weight * d_gradient, weight * d_rate]).reshape(2, n, g, len(strain), len(strain))
+    k_strain, k_rate = (np.swapaxes(b_strain, 2, 3) @ blocks @ b_strain).sum(axis=2)
+    k_centrifugal = (np.swapaxes(b_kinematic, 2, 3) @ (weight * d_centrifugal).reshape(n, g, 6, 6) @ b_kinematic).sum(axis=1)
+    k_strain, k_rate, k_centrifugal = model.assemble_matrices(np.stack([k_strain, k_rate, k_centrifugal]))
+    return k_strain - k_centrifugal + model.root_stiffness, k_strain, k_rate
+
+
+def _complex_step(function, z: np.ndarray, repeated: PointProperties) -> list[np.ndarray]:
+    """[d out_j / d z_k as (P, j, k)] for each output (P, m) of ``function(z, points)``."""
+    count, width = z.shape
+    perturbed = np.repeat(z, width, axis=0).astype(complex)
+    perturbed += 1j * COMPLEX_STEP * np.tile(np.eye(width), (count, 1))
+    return [out.imag.reshape(count, width, -1).transpose(0, 2, 1) / COMPLEX_STEP for out in function(perturbed, repeated)]
 
 
 def damping_matrix(model: FemModel) -> np.ndarray:

@@ -65,7 +65,7 @@ class ModalModel:
         """K eta + C eta.: the internal force."""
         return self.stiffness @ eta + self.damping @ eta_dot
 
-    def tangents(self, eta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def tangents(self, eta: np.ndarray, eta_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(K, C): the internal force's tangents (constant)."""
         return self.stiffness, self.damping
 
