@@ -23,31 +23,10 @@ from fem_cases import uniform_case
 from rotor_exudyn.conventions import DEG
 from rotor_exudyn.fem import build_model, modes, steady_state
 from rotor_exudyn.inputs import load_case
+from rotor_exudyn.validation.rotating_beam import PUBLISHED_AT_12, ritz_frequencies as rotating_cantilever_ritz
 
 BETA_L = np.array([1.8751040687, 4.6940911330, 7.8547574382])   # roots of cos x cosh x = -1
 L, M, EI, GJ, IP, EA = 6.0, 10.0, 2.0e5, 1.0e5, 0.1, 1.0e8
-
-
-def rotating_cantilever_ritz(lam: float, hub_ratio: float = 0.0, terms: int = 18, quad: int = 80) -> np.ndarray:
-    """Nondimensional flap frequencies omega sqrt(m L^4/EI) of a uniform rotating cantilever.
-
-    Rayleigh-Ritz on xi = x/L in [0, 1] with w''(xi) = sum a_k P_k(2 xi - 1); w' and w are the
-    integrals from 0, so the clamped conditions hold for every a. Tension T/(m Omega^2 L^2) =
-    (1 - xi^2)/2 + hub_ratio (1 - xi).
-    """
-    x, w = np.polynomial.legendre.leggauss(quad)
-    xi, w = 0.5 * (x + 1.0), 0.5 * w
-    shifted = np.polynomial.Polynomial([-1.0, 2.0])
-    curv, slope, disp = [], [], []
-    for k in range(terms):
-        p = np.polynomial.Polynomial(np.polynomial.legendre.leg2poly(np.eye(terms)[k][:k + 1]))(shifted)
-        d1 = p.integ(lbnd=0.0)
-        curv.append(p(xi)), slope.append(d1(xi)), disp.append(d1.integ(lbnd=0.0)(xi))
-    curv, slope, disp = map(np.array, (curv, slope, disp))
-    tension = 0.5 * (1.0 - xi**2) + hub_ratio * (1.0 - xi)
-    stiffness = (curv * w) @ curv.T + lam**2 * (slope * w * tension) @ slope.T
-    mass = (disp * w) @ disp.T
-    return np.sqrt(scipy.linalg.eigh(stiffness, mass, eigvals_only=True))
 
 
 def assert_close(actual, desired, rtol):
@@ -104,7 +83,7 @@ def test_rotating_cantilever_flap_matches_independent_ritz(tmp_path, lam):
 
 def test_independent_ritz_reproduces_the_published_values_at_lambda_12():
     """Quoted from Wright et al. (1982) / Hodges and Rutkowski (1981) in the literature."""
-    np.testing.assert_allclose(rotating_cantilever_ritz(12.0)[:3], [13.1702, 37.6031, 79.6145], atol=6e-5)
+    np.testing.assert_allclose(rotating_cantilever_ritz(12.0)[:3], PUBLISHED_AT_12, atol=6e-5)
 
 
 def test_rotating_lag_is_softened_by_omega_squared(tmp_path):

@@ -11,14 +11,12 @@ from rotor_exudyn.conventions import DEG, FT, FT_LBF_PER_DEG
 from rotor_exudyn.fem import build_model, modes, steady_state
 from rotor_exudyn.fem.fanplot import fan_plot, load_reference_fan_plot, plot_fan, write_fan_csv
 from rotor_exudyn.inputs import TipSweep, load_case
+from rotor_exudyn.validation.uh60a_frequencies import TABLE_2
 from rotor_exudyn.validation.uh60a_torsion import span_means, torsion_only_frequencies, uniform_blade_torsion
 
 ROOT = Path(__file__).resolve().parent.parent
 CASE = ROOT / "data" / "uh60a" / "blade.toml"
 REFERENCE = ROOT / "data" / "uh60a" / "sources"   # the published tables, shipped with the project
-# Seed paper, Table 2: UH-60A blade frequencies [/rev] at 100 % speed, collective 14.5 deg, 1090 ft lb/deg.
-TABLE_2 = [("lag", 0.27), ("flap", 1.04), ("flap", 2.87), ("torsion", 4.38), ("lag", 4.76), ("flap", 5.22),
-           ("flap", 7.81), ("flap", 11.44), ("lag", 12.52), ("torsion", 12.93)]
 
 
 @pytest.fixture(scope="module")

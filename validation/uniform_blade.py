@@ -1,4 +1,5 @@
-"""Synthetic uniform-blade cases for the classical-FEM tests (written into a temporary folder)."""
+"""Synthetic uniform-blade cases (TOML + CSV written into a folder) for the classical-FEM tests and
+the rotating-beam validation."""
 from __future__ import annotations
 
 from pathlib import Path

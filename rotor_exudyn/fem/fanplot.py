@@ -101,13 +101,17 @@ def load_reference_fan_plot(path: Path) -> ReferenceFanPlot:
                             description=comments[0] if comments else REFERENCE_LABEL)
 
 
-def plot_fan(fan: FanPlot, reference: ReferenceFanPlot | None = None, max_per_rev: int = 10):
-    """Two panels: frequency / Omega_0 and frequency in Hz over Omega / Omega_0, with n/rev rays."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def plot_fan(fan: FanPlot, reference: ReferenceFanPlot | None = None, max_per_rev: int = 10,
+             table_per_rev=None, table_label: str = "reference table"):
+    """Two panels: frequency / Omega_0 and frequency in Hz over Omega / Omega_0, with n/rev rays;
+    optionally a reference fan plot (dashed) and a table of frequencies at 100 % speed [/rev]
+    (stars). The legend sits below the panels, off the data."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    figure, (ax_rev, ax_hz) = plt.subplots(1, 2, figsize=(13, 6))
+    figure = Figure(figsize=(13, 6.5), layout="constrained")
+    FigureCanvasAgg(figure)
+    ax_rev, ax_hz = figure.subplots(1, 2)
     s = fan.speed_fraction
     rev_hz = fan.nominal_omega_rad_s / (2.0 * np.pi)
     colours = {"flap": "tab:blue", "lag": "tab:red", "torsion": "tab:green", "axial": "tab:gray"}
@@ -122,7 +126,10 @@ def plot_fan(fan: FanPlot, reference: ReferenceFanPlot | None = None, max_per_re
         if reference is not None:
             for j, label in enumerate(reference.labels):
                 ax.plot(reference.speed_fraction, reference.frequency_hz[:, j] * scale, "k--", lw=1.0,
-                        label=reference.description if j == 0 else None)
+                        label=reference.description if j == 0 and ax is ax_rev else None)
+        if table_per_rev is not None:
+            values = np.asarray(table_per_rev, dtype=float) * rev_hz * scale
+            ax.plot(np.ones_like(values), values, "k*", ms=8, zorder=4, label=table_label if ax is ax_rev else None)
         ax.set_xlabel("rotor speed $\\Omega / \\Omega_0$ [-]")
         ax.set_ylabel(unit)
         ax.set_xlim(0, s.max() * 1.08)
@@ -130,8 +137,8 @@ def plot_fan(fan: FanPlot, reference: ReferenceFanPlot | None = None, max_per_re
         ax.grid(alpha=0.3)
     for name, colour in colours.items():
         ax_rev.scatter([], [], c=colour, s=10, label=f"this FEM: {name}")
-    ax_rev.legend(fontsize=8, loc="upper left")
+    handles, labels = ax_rev.get_legend_handles_labels()
+    figure.legend(handles, labels, loc="outside lower center", ncols=3, fontsize=8)
     figure.suptitle(f"Fan plot, $\\Omega_0$ = {fan.nominal_omega_rad_s:g} rad/s, "
                     f"collective {np.degrees(fan.collective_rad):g} deg")
-    figure.tight_layout()
     return figure
