@@ -180,106 +180,140 @@ MOMENT_KINDS = {
 }
 
 
-def plot_root_angles(loads, title: str) -> Figure:
-    """Root flap, lag and pitch angles vs azimuth (paper Figs. 7 and 14), steady removed except pitch."""
-    fig = _figure((11, 3.4))
+# The harmonic convention, printed on every harmonics figure (docs/conventions.md).
+PHASE_CONVENTION = "f($\\psi$) = A$_0$ + $\\Sigma$ A$_n$ cos(n$\\psi$ + $\\phi_n$)"
+# Harmonics shown for every moment (the same range for flap, chord and torsion).
+MOMENT_HARMONICS = (1, 2, 3, 4, 5)
+
+
+def _panels(axes, count: int, size: tuple[float, float], rows: int = 1, columns: int | None = None, **kw):
+    """(figure, flat list of ``count`` axes): the given ``axes``, or a new grid."""
+    if axes is not None:
+        axes = list(np.ravel(axes))
+        if len(axes) < count:
+            raise ValueError(f"need {count} axes, got {len(axes)}")
+        return axes[0].figure, axes
+    fig = _figure(size)
+    grid = fig.subplots(rows, columns or count, squeeze=False, **kw)
+    return fig, list(grid.ravel())
+
+
+def plot_root_angles(loads, title: str, axes=None) -> Figure:
+    """Root flap, lag and pitch angles vs azimuth (paper Figs. 7 and 14), steady value removed and
+    stated in each panel's title. ``axes``: three axes to draw on."""
+    fig, axes = _panels(axes, 3, (11, 3.6))
     psi = np.degrees(loads.psi_rad)
-    for ax, (values, label) in zip(
-        fig.subplots(1, 3),
-        ((loads.root_flap_rad, "root flap, steady removed [deg]"), (loads.root_lag_rad, "root lag, steady removed [deg]"),
-         (loads.root_pitch_rad, "root pitch [deg]")),
-    ):
-        shown = np.degrees(values) if "pitch" in label else np.degrees(values - values.mean())
-        ax.plot(psi, shown)
+    for ax, (values, name) in zip(axes, ((loads.root_flap_rad, "root flap"), (loads.root_lag_rad, "root lag"),
+                                         (loads.root_pitch_rad, "root pitch"))):
+        degrees = np.degrees(values)
+        ax.plot(psi, degrees - degrees.mean())
+        ax.set_title(f"{name}, steady {degrees.mean():.2f} deg", fontsize=9)
         ax.set_xlabel("azimuth psi [deg]")
-        ax.set_ylabel(label)
+        ax.set_ylabel(f"{name}, steady removed [deg]")
         ax.set_xticks(range(0, 361, 90))
         ax.grid(alpha=0.3)
-    fig.suptitle(title)
+    fig.suptitle(title, fontsize=10)
     return fig
 
 
-def plot_moment_waveforms(loads, kind: str, title: str) -> Figure:
-    """One moment at every station vs azimuth, steady removed (paper Figs. 8, 10, 12a)."""
+def plot_moment_waveforms(loads, kind: str, title: str, axes=None) -> Figure:
+    """One moment at every station vs azimuth, steady value removed and stated in each panel's
+    title (paper Figs. 8, 10, 12a). ``axes``: one axis per station."""
     values = getattr(loads, kind)
     count = len(loads.station_r_over_R)
     columns = 3
     rows = math.ceil(count / columns)
-    fig = _figure((11, 2.6 * rows))
-    axes = np.atleast_1d(fig.subplots(rows, columns, sharex=True)).ravel()
+    fig, axes = _panels(axes, count, (11, 2.7 * rows), rows, columns, sharex=True)
     psi = np.degrees(loads.psi_rad)
     for ax, r, row in zip(axes, loads.station_r_over_R, values):
         ax.plot(psi, row - row.mean())
-        ax.set_title(f"{100 * r:.1f} % R", fontsize=9)
-        ax.set_ylabel(f"{MOMENT_KINDS[kind]} [N m]", fontsize=8)
+        ax.set_title(f"{100 * r:.1f} % R, steady {row.mean():.0f} N m", fontsize=9)
+        ax.set_ylabel("steady removed [N m]", fontsize=8)
         ax.set_xticks(range(0, 361, 90))
         ax.grid(alpha=0.3)
     for ax in axes[count:]:
         ax.set_visible(False)
-    for ax in axes[-columns:]:
+    for ax in axes[count - min(columns, count):count]:
         ax.set_xlabel("azimuth psi [deg]")
-    fig.suptitle(f"{title}\n{MOMENT_KINDS[kind]}, steady removed", fontsize=9)
+    fig.suptitle(f"{title}\n{MOMENT_KINDS[kind]} [N m] at every station, steady removed", fontsize=9)
     return fig
 
 
-def plot_moment_harmonics(loads, kind: str, orders, title: str) -> Figure:
-    """Amplitude and phase of chosen harmonics vs radius (paper Figs. 9 and 11)."""
+def plot_moment_harmonics(loads, kind: str, title: str, orders=MOMENT_HARMONICS, axes=None) -> Figure:
+    """Amplitude and phase of the 1-5/rev harmonics vs radius (paper Figs. 9 and 11), phases
+    unwrapped along the span, the phase convention on the figure. ``axes``: two axes."""
     from rotor_exudyn.analysis.harmonics import harmonics
 
-    fig = _figure((10, 3.8))
-    amplitude_ax, phase_ax = fig.subplots(1, 2)
+    fig, (amplitude_ax, phase_ax) = _panels(axes, 2, (10, 4.2))
     values = getattr(loads, kind)
     tables = [harmonics(row, max(orders)) for row in values]
     r = loads.station_r_over_R
     for n in orders:
         amplitude_ax.plot(r, [t.amplitude[n] for t in tables], "-o", ms=3, label=f"{n}/rev")
-        phase_ax.plot(r, [np.degrees(t.phase_rad[n]) for t in tables], "-o", ms=3, label=f"{n}/rev")
-    amplitude_ax.set_ylabel(f"{MOMENT_KINDS[kind]} amplitude [N m]")
-    phase_ax.set_ylabel("phase [deg]")
+        phase = np.degrees(np.unwrap([t.phase_rad[n] for t in tables]))
+        phase_ax.plot(r, phase, "-o", ms=3)
+    amplitude_ax.set_ylabel("amplitude $A_n$ [N m]")
+    phase_ax.set_ylabel("phase $\\phi_n$, unwrapped along the span [deg]")
     for ax in (amplitude_ax, phase_ax):
         ax.set_xlabel("r/R [-]")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.suptitle(f"{title}\n{MOMENT_KINDS[kind]} harmonics", fontsize=9)
+    handles, labels = amplitude_ax.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncols=len(orders), fontsize=8)
+    fig.suptitle(f"{title}\n{MOMENT_KINDS[kind]} harmonics, {PHASE_CONVENTION}", fontsize=9)
     return fig
 
 
-def plot_pitch_link(loads, title: str) -> Figure:
-    """Pitch-link load waveform (steady removed) and its harmonics (paper Figs. 12b-c, 17c-d)."""
+def plot_pitch_link(loads, title: str, axes=None) -> Figure:
+    """Pitch-link load waveform (steady removed) and its 1-10/rev amplitudes (paper Figs. 12b-c,
+    17c-d), the steady value in the title. ``axes``: two axes."""
     from rotor_exudyn.analysis.harmonics import harmonics
 
-    fig = _figure((10, 3.8))
-    wave_ax, bar_ax = fig.subplots(1, 2)
+    fig, (wave_ax, bar_ax) = _panels(axes, 2, (10, 3.9))
     load = loads.pitch_link_N
+    h = harmonics(load, 10)
     wave_ax.plot(np.degrees(loads.psi_rad), load - load.mean())
+    wave_ax.set_title(f"steady {h.steady:.0f} N, peak to peak {np.ptp(load):.0f} N", fontsize=9)
     wave_ax.set_xlabel("azimuth psi [deg]")
     wave_ax.set_ylabel("pitch-link load, steady removed [N]")
     wave_ax.set_xticks(range(0, 361, 90))
     wave_ax.grid(alpha=0.3)
-    h = harmonics(load, 10)
     bar_ax.bar(h.orders[1:], h.amplitude[1:])
-    bar_ax.set_xlabel("harmonic [per rev]")
-    bar_ax.set_ylabel("pitch-link load amplitude [N]")
+    bar_ax.set_title(PHASE_CONVENTION, fontsize=9)
+    bar_ax.set_xlabel("harmonic n [per rev]")
+    bar_ax.set_ylabel("amplitude $A_n$ [N]")
     bar_ax.set_xticks(h.orders[1:])
     bar_ax.grid(alpha=0.3, axis="y")
-    fig.suptitle(f"{title}\npitch-link load (tension +), steady {h.steady:.0f} N", fontsize=9)
+    fig.suptitle(f"{title}\npitch-link load (tension +)", fontsize=9)
     return fig
+
+
+BLADE_LOAD_FIGURES = (
+    ("root_angles.png", "root angles"),
+    ("flap_moment.png", "flap bending moment"),
+    ("flap_moment_harmonics.png", "flap bending moment harmonics"),
+    ("chord_moment.png", "chord bending moment"),
+    ("chord_moment_harmonics.png", "chord bending moment harmonics"),
+    ("torsion_moment.png", "torsion moment"),
+    ("torsion_moment_harmonics.png", "torsion moment harmonics"),
+    ("pitch_link.png", "pitch-link load"),
+)
+
+
+def blade_load_figures(loads, title: str) -> dict[str, Figure]:
+    """Every blade-load figure, by the file name ``write_blade_load_plots`` gives it."""
+    figures = {"root_angles.png": plot_root_angles(loads, title)}
+    for kind, stem in (("flap_moment_Nm", "flap_moment"), ("chord_moment_Nm", "chord_moment"), ("torsion_Nm", "torsion_moment")):
+        figures[f"{stem}.png"] = plot_moment_waveforms(loads, kind, title)
+        figures[f"{stem}_harmonics.png"] = plot_moment_harmonics(loads, kind, title)
+    figures["pitch_link.png"] = plot_pitch_link(loads, title)
+    return figures
 
 
 def write_blade_load_plots(loads, title: str, folder: Path) -> list[Path]:
     """Every blade-load figure as PNG in ``folder``."""
     folder.mkdir(parents=True, exist_ok=True)
-    figures = {
-        "root_angles.png": plot_root_angles(loads, title),
-        "flap_moment.png": plot_moment_waveforms(loads, "flap_moment_Nm", title),
-        "flap_moment_harmonics.png": plot_moment_harmonics(loads, "flap_moment_Nm", (3, 4, 5), title),
-        "chord_moment.png": plot_moment_waveforms(loads, "chord_moment_Nm", title),
-        "chord_moment_harmonics.png": plot_moment_harmonics(loads, "chord_moment_Nm", (1, 2, 3, 4, 5), title),
-        "torsion_moment.png": plot_moment_waveforms(loads, "torsion_Nm", title),
-        "pitch_link.png": plot_pitch_link(loads, title),
-    }
     paths = []
-    for name, fig in figures.items():
+    for name, fig in blade_load_figures(loads, title).items():
         fig.savefig(folder / name, dpi=110)
         paths.append(folder / name)
     return paths
@@ -290,9 +324,10 @@ def write_blade_load_plots(loads, title: str, folder: Path) -> list[Path]:
 COMPARISON_LABELS = {**MOMENT_KINDS, "pitch_link_N": "pitch-link load"}
 
 
-def plot_comparison(loads: dict, quantity: str, title: str, harmonic_orders=(1, 2, 3, 4, 5)) -> Figure:
-    """Every formulation's waveform (steady removed) and 1-5/rev amplitudes side by side, one row
-    per station (the pitch-link load: one row). ``loads`` maps formulation name -> BladeLoads."""
+def plot_comparison(loads: dict, quantity: str, title: str, harmonic_orders=MOMENT_HARMONICS, axes=None) -> Figure:
+    """Every formulation's waveform (steady removed, the steady values in each row's title) and
+    1-5/rev amplitudes side by side, one row per station (the pitch-link load: one row).
+    ``loads`` maps formulation name -> BladeLoads; ``axes``: (stations, 2) axes."""
     from rotor_exudyn.analysis.comparison import load_signals
     from rotor_exudyn.analysis.harmonics import harmonics
 
@@ -300,8 +335,8 @@ def plot_comparison(loads: dict, quantity: str, title: str, harmonic_orders=(1, 
     signals = {name: [(r, s) for q, r, s in load_signals(result) if q == quantity] for name, result in loads.items()}
     stations = [r for r, _ in signals[names[0]]]
     unit = "N" if quantity == "pitch_link_N" else "N m"
-    fig = _figure((11, 2.3 * len(stations) + 0.8))
-    axes = np.atleast_2d(fig.subplots(len(stations), 2, squeeze=False))
+    fig, flat = _panels(axes, 2 * len(stations), (11, 2.5 * len(stations) + 0.9), len(stations), 2)
+    axes = np.array(flat[:2 * len(stations)]).reshape(len(stations), 2)
     width = 0.8 / len(names)
     for row, (wave_ax, bar_ax) in enumerate(axes):
         for k, name in enumerate(names):
@@ -311,9 +346,11 @@ def plot_comparison(loads: dict, quantity: str, title: str, harmonic_orders=(1, 
             amplitude = harmonics(samples, max(harmonic_orders)).amplitude[list(harmonic_orders)]
             bar_ax.bar(np.array(harmonic_orders) + (k - (len(names) - 1) / 2) * width, amplitude, width,
                        color=line.get_color(), label=name)
-        where = "" if stations[row] is None else f"{100 * stations[row]:.1f} % R, "
-        wave_ax.set_ylabel(f"{where}steady removed [{unit}]", fontsize=8)
-        bar_ax.set_ylabel(f"amplitude [{unit}]", fontsize=8)
+        where = "" if stations[row] is None else f"{100 * stations[row]:.1f} % R: "
+        steady = ", ".join(f"{name} {signals[name][row][1].mean():.0f}" for name in names)
+        wave_ax.set_title(f"{where}steady {steady} {unit}", fontsize=8)
+        wave_ax.set_ylabel(f"steady removed [{unit}]", fontsize=8)
+        bar_ax.set_ylabel(f"amplitude $A_n$ [{unit}]", fontsize=8)
         wave_ax.set_xticks(range(0, 361, 90))
         bar_ax.set_xticks(harmonic_orders)
         wave_ax.grid(alpha=0.3)
@@ -322,7 +359,7 @@ def plot_comparison(loads: dict, quantity: str, title: str, harmonic_orders=(1, 
     axes[-1, 1].set_xlabel("harmonic [per rev]")
     handles, labels = axes[0, 0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="outside lower center", ncols=len(names), fontsize=8)
-    fig.suptitle(f"{title}\n{COMPARISON_LABELS[quantity]}: waveforms and 1-5/rev harmonics", fontsize=9)
+    fig.suptitle(f"{title}\n{COMPARISON_LABELS[quantity]}: waveforms and 1-5/rev harmonics, {PHASE_CONVENTION}", fontsize=9)
     return fig
 
 
