@@ -10,11 +10,11 @@ import argparse
 import sys
 from importlib.metadata import version
 
-from rotor_exudyn.cli import airloads, compare, fem, run, swashplate, sweep, validate
+from rotor_exudyn.cli import airloads, compare, fem, report, run, swashplate, sweep, validate
 from rotor_exudyn.cli.common import EXIT_INPUT, EXIT_INTERRUPTED, UsageError
 from rotor_exudyn.inputs import CaseError
 
-COMMAND_GROUPS = (validate, run, compare, sweep, swashplate, airloads, fem)
+COMMAND_GROUPS = (validate, run, compare, report, sweep, swashplate, airloads, fem)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -72,6 +72,8 @@ def _usage(action) -> str:
         text = action.metavar or action.dest.upper()
         if action.choices:
             text = "{" + ",".join(map(str, action.choices)) + "}"
+        if action.nargs == "*":
+            return f"[{text} ...]"
         return f"[{text}]" if action.nargs == "?" else text
     flag = action.option_strings[-1]
     if action.nargs == 0:
