@@ -94,3 +94,16 @@ def test_cli_validate_princeton_json_has_every_case(tmp_path):
     assert all(keys <= set(c) for c in cases)
     assert {c["configuration"] for c in cases} == {"table1", "ansys_reference"}
     assert len([c for c in cases if c["configuration"] == "table1"]) == 4 * 7
+
+
+def test_cli_validate_rotating_beam_and_table_2_write_their_json_and_figures(tmp_path):
+    """The rotating-beam check passes against the Ritz reference; the Table 2 check passes with its
+    one documented known failure (mode 10), which must still be failing."""
+    for name, figure in (("rotating_beam", "rotating_beam.png"), ("uh60a_frequencies", "uh60a_fan_plot.png")):
+        out = tmp_path / f"{name}.json"
+        assert main(["validate", name, "--out", str(tmp_path / name), "--json", str(out)]) == 0
+        assert (tmp_path / name / figure).exists()
+    rows = json.loads((tmp_path / "rotating_beam.json").read_text())["rows"]
+    assert [row["lambda"] for row in rows] == [0.0, 1.0, 3.0, 6.0, 9.0, 12.0]
+    modes = json.loads((tmp_path / "uh60a_frequencies.json").read_text())["modes"]
+    assert [m["mode"] for m in modes if not m["passed"]] == [10] and modes[9]["known_failure"]

@@ -12,11 +12,10 @@ Tolerances: 1e-5, 1e-5, 3e-5 relative for modes 1-3, the discretisation error of
 elements ((beta h)^4 / 1440: 6e-8, 2e-6, 1.7e-5), with the stretch and the eigenvalue round-off
 below 5e-6 each.
 
-    python -m rotor_exudyn.validation.rotating_beam [--out DIR]
+    rotor-exudyn validate rotating_beam [--out DIR] [--json PATH]
 """
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import tempfile
 from dataclasses import dataclass
@@ -154,18 +153,3 @@ def plot(result: RotatingBeamResult, out_dir: Path) -> list[Path]:
     path = out_dir / "rotating_beam.png"
     plot_frequencies(result).savefig(path, dpi=110)
     return [path]
-
-
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--out", type=Path, default=Path("results/validation"))
-    args = parser.parse_args(argv)
-    result = run()
-    report(result)
-    for path in plot(result, args.out):
-        print(f"wrote {path}")
-    return 0 if result.passed else 1
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

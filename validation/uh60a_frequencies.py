@@ -6,11 +6,10 @@ computed reference, not a measurement). Tolerance: 5 % and the same mode type. T
 second torsion, 14.29/rev against 12.93/rev) is a known failure: the public property table's root
 region lacks the pitch inertia of the cuff, horn and damper bracket (docs/uh60a_frequencies.md).
 
-    python -m rotor_exudyn.validation.uh60a_frequencies [--out DIR]
+    rotor-exudyn validate uh60a_frequencies [--out DIR] [--json PATH]
 """
 from __future__ import annotations
 
-import argparse
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -99,18 +98,3 @@ def plot(result: Uh60aFrequencyResult, out_dir: Path) -> list[Path]:
     path = out_dir / "uh60a_fan_plot.png"
     plot_fan_with_reference(result).savefig(path, dpi=100)
     return [path]
-
-
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--out", type=Path, default=Path("results/validation"))
-    args = parser.parse_args(argv)
-    result = run()
-    report(result)
-    for path in plot(result, args.out):
-        print(f"wrote {path}")
-    return 0 if result.passed else 1
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

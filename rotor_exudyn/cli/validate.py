@@ -9,7 +9,7 @@ from pathlib import Path
 from rotor_exudyn.atomic import atomic_folder, write_text_atomic
 from rotor_exudyn.cli.common import UsageError, check_output_dir, check_output_file
 
-VALIDATIONS = ("elastica", "princeton")
+VALIDATIONS = ("elastica", "princeton", "rotating_beam", "uh60a_frequencies")
 
 
 def add_cli(commands) -> None:
