@@ -217,6 +217,7 @@ class FemFormulation:
         self._prepare_loads()
         self.steady: SteadyState | None = None
         self._moments_at: SteadyState | None = None
+        self._time_inputs_at: tuple = (None, None)
         self._stepper: HhtStepper | None = None
         self._controls = np.zeros(3)
         self._settling: float | None = None
@@ -236,6 +237,7 @@ class FemFormulation:
 
     def advance_revolution(self, controls, settling_ratio, on_azimuth=None) -> tuple[BladeLoads, ...]:
         self._controls = np.asarray(controls, dtype=float).copy()
+        self._time_inputs_at = (None, None)   # the control angle changes with the controls
         if self._stepper is None:
             self._start(float(self._controls[0]))
         if settling_ratio != self._settling or self._revolution == 0:
@@ -388,11 +390,21 @@ class FemFormulation:
 
     def _load(self, t: float, q: np.ndarray) -> np.ndarray:
         """Full nodal load (N,) at time t and state q (module doc)."""
-        psi = self.omega * t
+        sections, damper, ramp, control = self._time_inputs(t)
         static = self.steady.static_load
-        periodic = self._airload_vector(psi, q) + self._damper(psi) * self._damper_unit
-        control = (self._control_angle(t) - self._collective_0) * self._pitch_unit
-        return static + self._ramp(t) * (periodic - static) + control
+        airloads = 0.0 if sections is None else self._nodal_airloads(sections[None], q[None, :])[0]
+        periodic = airloads + damper * self._damper_unit
+        return static + ramp * (periodic - static) + control * self._pitch_unit
+
+    def _time_inputs(self, t: float):
+        """(section airloads (3, P) or None, damper force [N], ramp factor, control angle change
+        [rad]) at time t: what the loads take from the time alone. Kept for the last t, since
+        every Newton iterate of a step asks for the same time."""
+        if self._time_inputs_at[0] != t:
+            psi = self.omega * t
+            sections = None if self._airloads is None else self._section_airloads(psi)
+            self._time_inputs_at = (t, (sections, self._damper(psi), self._ramp(t), self._control_angle(t) - self._collective_0))
+        return self._time_inputs_at[1]
 
     def _full_coordinate_load(self, t: float, y: np.ndarray) -> np.ndarray:
         system = self._full
@@ -400,11 +412,10 @@ class FemFormulation:
 
     def _modal_coordinate_load(self, t: float, eta: np.ndarray) -> np.ndarray:
         """Phi^T (f(t, q) - f_0) of ``_load``, computed in modal coordinates (no N-sized work)."""
-        psi = self.omega * t
+        sections, damper, ramp, control = self._time_inputs(t)
         projected = self._projected
-        airloads = 0.0 if self._airloads is None else projected.airloads(self._section_airloads(psi), eta)
-        periodic = airloads + self._damper(psi) * projected.damper
-        return self._ramp(t) * (periodic - projected.static) + (self._control_angle(t) - self._collective_0) * projected.pitch
+        airloads = 0.0 if sections is None else projected.airloads(sections, eta)
+        return ramp * (airloads + damper * projected.damper - projected.static) + control * projected.pitch
 
     # --- periodic solution in the frequency domain (modal) -------------------------------------
 
