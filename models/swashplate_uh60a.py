@@ -183,10 +183,18 @@ def _figure(width: float, height: float) -> Figure:
     return figure
 
 
-def plot_static_stiffness(result: Result) -> Figure:
+def _panels(axes, width: float, height: float, count: int, **grid):
+    """(figure, axes): the caller's ``axes`` (a sequence of ``count``, or one axis), or new ones."""
+    if axes is None:
+        figure = _figure(width, height)
+        made = figure.subplots(1, count, **grid)
+        return figure, made
+    return (axes[0] if count > 1 else axes).figure, axes
+
+
+def plot_static_stiffness(result: Result, axes=None) -> Figure:
     """Blade stiffness vs the measured blade's azimuth for the three static tests (Fig. 19)."""
-    figure = _figure(13, 4)
-    axes = figure.subplots(1, 3, sharey=True)
+    figure, axes = _panels(axes, 13, 4, 3, sharey=True)
     groups = (("collective",), ("reactionless",), ("cyclic loading 1", "cyclic loading 2"))
     for ax, names in zip(axes, groups):
         for response in result.static:
@@ -206,10 +214,9 @@ def plot_static_stiffness(result: Result) -> Figure:
     return figure
 
 
-def plot_servo_loads(result: Result) -> Figure:
+def plot_servo_loads(result: Result, axes=None) -> Figure:
     """Massless servo-load waveforms and the 4/8/12/rev harmonics vs mass (Fig. 20)."""
-    figure = _figure(12, 4.5)
-    axes = figure.subplots(1, 2)
+    figure, axes = _panels(axes, 12, 4.5, 2)
     massless = result.servo_loads[0]
     for s, name in enumerate(sp.SERVOS):
         axes[0].plot(np.degrees(massless.psi_rad), massless.servo_loads_N[:, s] / 1e3, label=name)
@@ -230,11 +237,10 @@ def plot_servo_loads(result: Result) -> Figure:
     return figure
 
 
-def plot_frequency_table(result: Result) -> Figure:
+def plot_frequency_table(result: Result, ax=None) -> Figure:
     """The nine quoted frequencies beside ours, as a table figure."""
     f = result.frequencies
-    figure = _figure(10, 2.4)
-    ax = figure.subplots()
+    figure, ax = _panels(ax, 10, 2.4, 1)
     ax.axis("off")
     rows = [[f"{m:g}"] + [f"{f.paper[i, k]:g} / {f.paper_form[i, k]:.2f} / {f.derived[i, k]:.2f}" for k in range(3)]
             for i, m in enumerate(f.masses_kg)]
@@ -245,10 +251,9 @@ def plot_frequency_table(result: Result) -> Figure:
     return figure
 
 
-def plot_trim(result: Result) -> Figure:
+def plot_trim(result: Result, ax=None) -> Figure:
     """Blade-1 root pitch over the revolution with the trimmed servo extensions."""
-    figure = _figure(7, 4.5)
-    ax = figure.subplots()
+    figure, ax = _panels(ax, 7, 4.5, 1)
     for flight in result.trims:
         solution = flight.trim.solution
         target = np.radians(FLIGHTS[flight.flight][0])

@@ -35,6 +35,8 @@ from pathlib import Path
 import numpy as np
 import exudyn as exu
 import exudyn.itemInterface as eii
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
 from rotor_exudyn.conventions import FT, FT_LBF, LBF_FT2
 from rotor_exudyn.inputs import Section
@@ -241,16 +243,15 @@ def to_json(result: ElasticaResult, rows: tuple[ConvergenceRow, ...] = ()) -> di
     return data
 
 
-def plot(result: ElasticaResult, out_dir: Path) -> list[Path]:
-    """Figures like the paper's Fig. 3: deformed line under tip moment; tip response vs PL^2/EI."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    out_dir.mkdir(parents=True, exist_ok=True)
+def plot_elastica(result: ElasticaResult, axes=None) -> Figure:
+    """The paper's Fig. 3 cases: the deformed line under the tip moment, and the tip response vs
+    PL^2/EI. ``axes``: a 2 x 2 array of axes to draw on."""
+    if axes is None:
+        fig = Figure(figsize=(10, 8), layout="constrained")
+        FigureCanvasAgg(fig)
+        axes = fig.subplots(2, 2)
+    fig = axes[0, 0].figure
     case = result.case
-    fig, axes = plt.subplots(2, 2, figsize=(10, 8))
     ax = axes[0, 0]
     s = np.linspace(0.0, case.length_m, 400)
     circle = tip_moment_circle(case.length_m, case.bending_stiffness_Nm2, case.tip_moment_Nm, s)
@@ -282,10 +283,13 @@ def plot(result: ElasticaResult, out_dir: Path) -> list[Path]:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     fig.suptitle("Elastica: Exudyn geometrically exact beam vs exact solutions (paper Fig. 3 cases)")
-    fig.tight_layout()
+    return fig
+
+
+def plot(result: ElasticaResult, out_dir: Path) -> list[Path]:
+    out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / "elastica.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    plot_elastica(result).savefig(path, dpi=120)
     return [path]
 
 

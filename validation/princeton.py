@@ -39,6 +39,8 @@ from pathlib import Path
 import numpy as np
 import exudyn as exu
 import exudyn.itemInterface as eii
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
 from rotor_exudyn.conventions import DEG, INCH, LBF, PSI
 from rotor_exudyn.inputs import Section
@@ -264,15 +266,17 @@ def to_json(result: PrincetonResult) -> dict:
     }
 
 
-def plot(result: PrincetonResult, out_dir: Path, measured: tuple[TipDeflection, ...] = ()) -> list[Path]:
-    """Fig. 5-like plots: flap w/L, lag v/L and twist vs pitch for each load; ANSYS comparison."""
-    import matplotlib
+def _axes(axes, count: int, size):
+    if axes is None:
+        fig = Figure(figsize=size, layout="constrained")
+        FigureCanvasAgg(fig)
+        axes = fig.subplots(1, count)
+    return axes[0].figure, axes
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
-    out_dir.mkdir(parents=True, exist_ok=True)
-    fig, axes = plt.subplots(1, 3, figsize=(14, 4.5))
+def plot_table1(result: PrincetonResult, measured: tuple[TipDeflection, ...] = (), axes=None) -> Figure:
+    """Fig. 5-like: flap w/L, lag v/L and twist vs pitch for each Table-1 load (three axes)."""
+    fig, axes = _axes(axes, 3, (14, 4.8))
     fields = (("tip_flap_m", "flap w/L [-]", True), ("tip_lag_m", "lag v/L [-]", True), ("tip_twist_deg", "tip twist [deg]", False))
     table1 = [c for c in result.cases if c.configuration == "table1"]
     loads = sorted({c.load_N for c in table1})
@@ -289,15 +293,16 @@ def plot(result: PrincetonResult, out_dir: Path, measured: tuple[TipDeflection, 
         ax.set_xlabel("root pitch angle theta [deg]")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=7)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncols=4, fontsize=7)
     fig.suptitle("Princeton beam (paper Table 1), Exudyn. Measured Dowell-Traybar data not bundled"
                  + (" (user-supplied data file shown, see its provenance line)" if measured else ""))
-    fig.tight_layout()
-    paths = [out_dir / "princeton_table1.png"]
-    fig.savefig(paths[0], dpi=120)
-    plt.close(fig)
+    return fig
 
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
+
+def plot_ansys(result: PrincetonResult, axes=None) -> Figure:
+    """Tip flap and lag against the ANSYS reference vs pitch (two axes)."""
+    fig, axes = _axes(axes, 2, (10, 4.8))
     ansys = [c for c in result.cases if c.configuration == "ansys_reference"]
     for ax, field, ref_field, label in ((axes[0], "tip_flap_m", "flap_m", "tip flap (flexible axis) [m]"),
                                         (axes[1], "tip_lag_m", "lag_m", "tip lag (stiff axis) [m]")):
@@ -313,10 +318,14 @@ def plot(result: PrincetonResult, out_dir: Path, measured: tuple[TipDeflection, 
         ax.legend(fontsize=7)
     fig.suptitle(f"Princeton-beam configuration vs ANSYS reference (computed, not measured); max error "
                  f"{100 * max(result.reference_errors):.2f} % of largest component")
-    fig.tight_layout()
-    paths.append(out_dir / "princeton_ansys.png")
-    fig.savefig(paths[1], dpi=120)
-    plt.close(fig)
+    return fig
+
+
+def plot(result: PrincetonResult, out_dir: Path, measured: tuple[TipDeflection, ...] = ()) -> list[Path]:
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths = [out_dir / "princeton_table1.png", out_dir / "princeton_ansys.png"]
+    plot_table1(result, measured).savefig(paths[0], dpi=120)
+    plot_ansys(result).savefig(paths[1], dpi=120)
     return paths
 
 
