@@ -35,6 +35,7 @@ from __future__ import annotations
 import dataclasses
 import time
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Callable
 
 import numpy as np
@@ -166,7 +167,13 @@ class ModalLoads:
         f_y, f_z = sections[..., 0, :], sections[..., 1, :]
         theta = self.theta_0 + eta @ self.phi_modes.T
         c, s = np.cos(theta), np.sin(theta)
-        return (f_y * c - f_z * s) @ self.v + (f_y * s + f_z * c) @ self.w + (sections[..., 2, :] + f_z * self.sweep_m) @ self.phi
+        along = np.concatenate([f_y * c - f_z * s, f_y * s + f_z * c, sections[..., 2, :] + f_z * self.sweep_m], axis=-1)
+        return along @ self.stacked
+
+    @cached_property
+    def stacked(self) -> np.ndarray:
+        """(3P, n): v, w and phi stacked, so that the three projections are one product."""
+        return np.vstack([self.v, self.w, self.phi])
 
 
 @dataclass(frozen=True)

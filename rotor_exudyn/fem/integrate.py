@@ -315,7 +315,11 @@ class HhtStepper:
         """The acceleration extrapolated from the last steps of this size (``EXTRAPOLATION``): the first guess."""
         if self._trend_h != h or not self._trend:
             return self.a
-        return sum(w * past for w, past in zip(EXTRAPOLATION[len(self._trend) - 1], self._trend))
+        weights = EXTRAPOLATION[len(self._trend) - 1]
+        guess = weights[0] * self._trend[0]
+        for weight, past in zip(weights[1:], self._trend[1:]):
+            guess = guess + weight * past
+        return guess
 
     def _advance(self, h, y_next, v_next, a_next, history) -> None:
         """Take the step. F - f at the new state follows from the step's equation, which the state
