@@ -26,7 +26,8 @@ DATA = Path(__file__).resolve().parent.parent / "data" / "uh60a"
 
 
 def formulation(name: str) -> tuple[FemFormulation, TrimTarget]:
-    """The "fem" or "modal" formulation of counter 8534, as ``rotor-exudyn run`` builds it."""
+    """The named formulation of counter 8534 ("fem", "modal", or "multibody" for
+    ``bench_periodic``), as ``rotor-exudyn run`` builds it."""
     case = load_case(DATA / "blade.toml")
     flight = load_flight_case(DATA / "c8534" / "case.toml")
     model = build_formulation(name, case, flight, FlightSettings(progress=False), blades=1)

@@ -1,0 +1,116 @@
+"""Periodic solution of the multibody blade: revolutions, wall time and error against a long
+reference march, and the cost of a revolution; prints, never asserts.
+
+1. The rotating-cantilever bench case (synthetic numbers): 20 elements from 0.38 to 8.18 m,
+   hingeless, 27 rad/s, EI_flap 2e5 and EI_lag 3.5e6 N m^2, GJ 1.6e5 N m^2, EA 1e9 N, 13.9 kg/m,
+   section inertias 0.14 (polar), 0.005 (flap), 0.135 (lag) kg m; 1 deg steps, no loads, 10
+   revolutions, the whole process timed from a fresh interpreter (start-up included). Target 1.5 s.
+2. The UH-60A blade under the counter-8534 airloads and damper force: s/rev over 7 revolutions
+   at fixed controls and settling damping (median of 7). Target 0.25 s/rev.
+3. Each flight (8534, 9017): the default march (revolutions, wall time) against a reference march
+   at periodicity tolerance 1e-6 (at most 200 revolutions): the largest peak-to-peak difference of
+   every output, % of its group's largest peak to peak, and the largest harmonic (0-10)
+   difference, of the group scale. Targets: at most 10 revolutions, 0.1 % and 1e-3.
+
+    .venv/bin/python bench/bench_periodic.py [--skip-reference]
+"""
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+DATA = ROOT / "data" / "uh60a"
+
+CANTILEVER = """
+import tempfile, time
+from pathlib import Path
+from rotor_exudyn.flight import FlightSettings
+from rotor_exudyn.inputs import load_case
+from rotor_exudyn.multibody.formulation import MultibodyFormulation
+from rotor_exudyn.multibody.loads import BladeInputs, PitchLinkControl
+from rotor_exudyn.multibody.rotor import MultibodyOptions, build_rotor
+from rotor_exudyn.validation.uniform_blade import uniform_case
+with tempfile.TemporaryDirectory() as folder:
+    case = load_case(uniform_case(Path(folder), r0=0.38, length=7.8, mass=13.9, ei_flap=2e5, ei_lag=3.5e6, gj=1.6e5,
+                                  ea=1e9, i_flap=0.005, i_lag=0.135, i_polar=0.14, omega=27.0, root="hingeless", elements=20))
+model = build_rotor(case, MultibodyOptions(), blades=1)
+formulation = MultibodyFormulation(model, BladeInputs(PitchLinkControl()), FlightSettings(progress=False))
+start = time.perf_counter()
+for _ in range(10):
+    formulation.advance_revolution([0.0, 0.0, 0.0], None)
+print(f"{time.perf_counter() - start:.3f} {formulation.newton_iterations_per_step:.2f}")
+"""
+
+
+def cantilever() -> None:
+    start = time.perf_counter()
+    out = subprocess.run([sys.executable, "-c", CANTILEVER], capture_output=True, text=True, check=True).stdout.split()
+    whole = time.perf_counter() - start
+    print(f"cantilever, 10 revolutions: {whole:.2f} s whole process ({float(out[0]):.2f} s marching, "
+          f"{out[1]} Newton iterations per step)   target 1.5 s")
+
+
+def uh60a_seconds_per_revolution() -> None:
+    from bench_fem_flight import seconds_per_revolution   # the same timing as the FEM's, on the multibody blade
+
+    median, fastest, slowest, iterations = seconds_per_revolution("multibody")
+    print(f"UH-60A blade, 8534 airloads: {median:.3f} s/rev median of 7 ({fastest:.3f}-{slowest:.3f}; "
+          f"{iterations:.2f} Newton iterations per step)   target 0.25")
+
+
+def errors(loads, reference) -> tuple[float, float]:
+    """(largest peak-to-peak difference / group's largest peak to peak, largest harmonic 0-10
+    difference / group scale) over every monitored output."""
+    from rotor_exudyn.flight.periodicity import ZERO_SCALE, complex_harmonics
+
+    groups = reference.signal_groups()
+    ours, theirs = loads.monitored(), reference.monitored()
+    pp_ours, pp_theirs = np.ptp(ours, axis=1), np.ptp(theirs, axis=1)
+    c_ours = np.array([complex_harmonics(s, 10) for s in ours])
+    c_theirs = np.array([complex_harmonics(s, 10) for s in theirs])
+    worst_pp = worst_h = 0.0
+    for group in set(groups):
+        rows = [i for i, g in enumerate(groups) if g == group]
+        pp_scale = max(pp_theirs[rows].max(), ZERO_SCALE[group])
+        h_scale = max(np.abs(c_theirs[rows]).max(), ZERO_SCALE[group])
+        worst_pp = max(worst_pp, np.abs(pp_ours[rows] - pp_theirs[rows]).max() / pp_scale)
+        worst_h = max(worst_h, np.abs(c_ours[rows] - c_theirs[rows]).max() / h_scale)
+    return worst_pp, worst_h
+
+
+def flights(skip_reference: bool) -> None:
+    from rotor_exudyn.flight import FlightSettings
+    from rotor_exudyn.run import run_flight
+
+    for counter in ("c8534", "c9017"):
+        case = DATA / counter / "case.toml"
+        run = run_flight(DATA / "blade.toml", case, "multibody", FlightSettings(progress=False))
+        solution = run.solution
+        line = (f"{counter}: {solution.revolutions} revolutions (converged {solution.converged}), {solution.wall_s:.1f} s, "
+                f"estimated remaining error {solution.estimated_error:.1e}")
+        if not skip_reference:
+            settings = FlightSettings(progress=False, periodic_tolerance=1e-6, max_revolutions=200)
+            reference = run_flight(DATA / "blade.toml", case, "multibody", settings).solution
+            pp, h = errors(solution.loads[0], reference.loads[0])
+            line += (f"; reference {reference.revolutions} revolutions ({reference.wall_s:.0f} s): peak to peak within "
+                     f"{100 * pp:.3f} % of the group's largest, harmonics within {h:.1e} of the group scale")
+        print(line + "   targets 10 revolutions, 0.1 %, 1e-3")
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--skip-reference", action="store_true", help="no reference marches (they take minutes)")
+    args = parser.parse_args(argv)
+    cantilever()
+    uh60a_seconds_per_revolution()
+    flights(args.skip_reference)
+
+
+if __name__ == "__main__":
+    main()
