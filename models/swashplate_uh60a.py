@@ -207,7 +207,7 @@ def plot_static_stiffness(result: Result, axes=None) -> Figure:
         ax.set_xlabel("azimuth of the loaded blade [deg]")
         ax.set_xticks(range(0, 361, 90))
         ax.set_title(" / ".join(names))
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.18), ncols=3)
     axes[0].set_ylabel("blade stiffness [ft lb/deg]")
     figure.suptitle("UH-60A individual blade stiffness, servos + pitch link (model)")
     figure.tight_layout()
@@ -219,11 +219,12 @@ def plot_servo_loads(result: Result, axes=None) -> Figure:
     figure, axes = _panels(axes, 12, 4.5, 2)
     massless = result.servo_loads[0]
     for s, name in enumerate(sp.SERVOS):
-        axes[0].plot(np.degrees(massless.psi_rad), massless.servo_loads_N[:, s] / 1e3, label=name)
+        load = massless.servo_loads_N[:, s] / 1e3
+        axes[0].plot(np.degrees(massless.psi_rad), load, label=f"{name}, steady {load.mean():.2f} kN")
     axes[0].set_xlabel("azimuth psi [deg]")
     axes[0].set_ylabel("servo load, + tension [kN]")
     axes[0].set_title(f"servo loads, {massless.mass_kg:g} kg (SYNTHETIC pitch-link load)")
-    axes[0].legend()
+    axes[0].legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncols=3)
     width = 0.8 / len(result.servo_loads)
     labels = [f"{name[0].upper()} {n}/rev" for name in sp.SERVOS for n in SERVO_HARMONICS]
     for i, solution in enumerate(result.servo_loads):
@@ -232,7 +233,7 @@ def plot_servo_loads(result: Result, axes=None) -> Figure:
     axes[1].set_xticks(np.arange(len(labels)) + 0.4 - width / 2, labels, rotation=45)
     axes[1].set_ylabel("harmonic amplitude [kN]")
     axes[1].set_title("harmonics vs swashplate mass (SYNTHETIC pitch-link load)")
-    axes[1].legend()
+    axes[1].legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.3), ncols=4)
     figure.tight_layout()
     return figure
 
