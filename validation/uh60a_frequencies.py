@@ -13,8 +13,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from rotor_exudyn.conventions import DEG
 from rotor_exudyn.fem import build_model, modes, steady_state
 from rotor_exudyn.fem.fanplot import FanPlot, fan_plot, load_reference_fan_plot, plot_fan

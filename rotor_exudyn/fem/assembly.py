@@ -14,11 +14,15 @@ def assemble_vector(mesh: BladeMesh, element_vectors: np.ndarray) -> np.ndarray:
 
 
 def assemble_matrix(mesh: BladeMesh, element_matrices: np.ndarray) -> np.ndarray:
-    """Global dense matrix (N, N) from element matrices (n, 15, 15); the 20-element blade has N = 186."""
-    out = np.zeros((mesh.dof_count, mesh.dof_count))
-    dofs = mesh.element_dofs
-    np.add.at(out, (dofs[:, :, None], dofs[:, None, :]), element_matrices)
-    return out
+    """Global dense matrix (N, N) from element matrices (n, 15, 15), or k of them (k, N, N) from
+    (k, n, 15, 15), in one ``bincount`` over the flat global indices (several times faster than
+    ``np.add.at``, same summation order); the 20-element blade has N = 186."""
+    count, dofs = mesh.dof_count, mesh.element_dofs
+    stacked = np.asarray(element_matrices).reshape((-1,) + dofs.shape + (dofs.shape[1],))
+    flat = (dofs[:, :, None] * count + dofs[:, None, :]).ravel()
+    index = (np.arange(stacked.shape[0])[:, None] * count * count + flat).ravel()
+    out = np.bincount(index, weights=stacked.ravel(), minlength=stacked.shape[0] * count * count)
+    return out.reshape(np.shape(element_matrices)[:-3] + (count, count))
 
 
 def condense(matrix: np.ndarray, free: np.ndarray) -> np.ndarray:

@@ -226,7 +226,7 @@ class HhtStepper:
         """
         if self.system.is_linear:
             return self._linear_step(h)
-        system, alpha, beta, gamma = self.system, self.alpha, self.beta, self.gamma
+        system, alpha, beta = self.system, self.alpha, self.beta
         y, v, a = self.y, self.v, self.a
         t_next = self.t + h
         predictor = y + h * v + h * h * (0.5 - beta) * a
@@ -237,8 +237,7 @@ class HhtStepper:
         corrections = 0
         contraction = self._contraction
         for iteration in range(1, MAX_NEWTON + 1):
-            a_next = (y_next - predictor) / (beta * h * h)
-            v_next = v + h * ((1.0 - gamma) * a + gamma * a_next)
+            a_next, v_next = self._newmark(y_next, predictor, h)
             force_next = system.force(y_next, v_next)
             load_next = self.load_fn(t_next, y_next)
             rhs = (1.0 + alpha) * load_next + history
@@ -261,8 +260,7 @@ class HhtStepper:
             y_next = y_next - scipy.linalg.lu_solve(self._factors, residual, check_finite=False)
             corrections += 1
             if contraction is not None and contraction * norm <= self.tolerance * scale:
-                a_next = (y_next - predictor) / (beta * h * h)
-                v_next = v + h * ((1.0 - gamma) * a + gamma * a_next)
+                a_next, v_next = self._newmark(y_next, predictor, h)
                 norm = contraction * norm
                 break
         if not (np.isfinite(norm) and norm <= self.tolerance * scale):
@@ -283,7 +281,7 @@ class HhtStepper:
         y, v, a = self.y, self.v, self.a
         if self._inverse is None or self._factored_for != h:
             k, self._linear_damping = system.tangents(y, v)
-            self._inverse = np.linalg.inv(self.mass / (beta * h * h) + (1.0 + alpha) * (k + gamma / (beta * h) * self._linear_damping))
+            self._inverse = np.linalg.inv(self._iteration_matrix(k, self._linear_damping, h))
             self._factored_for = h
         t_next = self.t + h
         predictor = y + h * v + h * h * (0.5 - beta) * a
@@ -306,8 +304,7 @@ class HhtStepper:
         if not (np.isfinite(norm) and norm <= self.tolerance * scale):
             raise IntegrationError(f"HHT step to t = {t_next:.6g} s: the state-dependent loads did not converge in "
                                    f"{iteration} passes (|r| = {norm:.3g}, scale {scale:.3g})")
-        a_next = (y_next - predictor) / (beta * h * h)
-        v_next = v + h * ((1.0 - gamma) * a + gamma * a_next)
+        a_next, v_next = self._newmark(y_next, predictor, h)
         self._advance(h, y_next, v_next, a_next, history)
         return iteration
 
@@ -329,11 +326,18 @@ class HhtStepper:
         self.imbalance = (history - self.mass @ a_next) / (1.0 + self.alpha)
         self.t, self.y, self.v, self.a = self.t + h, y_next, v_next, a_next
 
+    def _newmark(self, y_next, predictor, h):
+        """(a_{n+1}, v_{n+1}) of the iterate y_{n+1} (module doc)."""
+        a_next = (y_next - predictor) / (self.beta * h * h)
+        return a_next, self.v + h * ((1.0 - self.gamma) * self.a + self.gamma * a_next)
+
+    def _iteration_matrix(self, k_t, c_t, h) -> np.ndarray:
+        """M / (beta h^2) + (1 + alpha)(K_t + gamma / (beta h) C_t)."""
+        beta, gamma = self.beta, self.gamma
+        return self.mass / (beta * h * h) + (1.0 + self.alpha) * (k_t + gamma / (beta * h) * c_t)
+
     def _factor(self, y, v, h) -> None:
-        k_t, c_t = self.system.tangents(y, v)
-        beta, gamma, alpha = self.beta, self.gamma, self.alpha
-        jacobian = self.mass / (beta * h * h) + (1.0 + alpha) * (k_t + gamma / (beta * h) * c_t)
-        self._factors = scipy.linalg.lu_factor(jacobian)
+        self._factors = scipy.linalg.lu_factor(self._iteration_matrix(*self.system.tangents(y, v), h))
         self._factored_for = h
 
 

@@ -83,20 +83,6 @@ class FemModel:
                 for n in (len(element.KINEMATIC_FIELDS), len(element.STRAIN_FIELDS))}
 
     @cached_property
-    def _matrix_scatter(self) -> np.ndarray:
-        """Flat global index (n 15 15,) of every element-matrix entry, for ``assemble_matrices``."""
-        dofs = self.mesh.element_dofs
-        return (dofs[:, :, None] * self.dof_count + dofs[:, None, :]).ravel()
-
-    def assemble_matrices(self, element_matrices: np.ndarray) -> np.ndarray:
-        """Global dense matrices (k, N, N) from k sets of element matrices (k, n, 15, 15) in one
-        ``bincount`` (several times faster than ``np.add.at``)."""
-        size = self.dof_count * self.dof_count
-        k = element_matrices.shape[0]
-        index = (np.arange(k)[:, None] * size + self._matrix_scatter[None, :]).ravel()
-        return np.bincount(index, weights=element_matrices.ravel(), minlength=k * size).reshape(k, self.dof_count, self.dof_count)
-
-    @cached_property
     def root_stiffness(self) -> np.ndarray:
         """K_root (N, N)."""
         return self.root.stiffness_matrix(self.dof_count)
@@ -167,15 +153,21 @@ def restoring_arrays(model: FemModel, q: np.ndarray) -> tuple[np.ndarray, np.nda
     return restoring, tangent
 
 
+def point_fields(model: FemModel, q: np.ndarray, q_dot: np.ndarray) -> np.ndarray:
+    """(P, 10, 2): all ten fields (``mesh.FIELDS``) of q and of q. at the Gauss points, in one
+    product with the sparse point map."""
+    forward, _ = model.point_map
+    return (forward @ np.column_stack((q, q_dot))).reshape(model.points.x_m.size, -1, 2)
+
+
 def restoring_force(model: FemModel, q: np.ndarray, q_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(restoring (N,), K_U(q) q. (N,)): the restoring force of :class:`StateArrays` and the rate
     of the strain-energy force along q., without any tangent matrix (residual evaluations): the
     closed-form gradients of strain energy and centrifugal potential at the Gauss points, both in
     the same field space, mapped with one sparse point map (two products in, two out)."""
     points = model.points
-    forward, adjoint = model.point_map
-    count = points.x_m.size
-    fields = (forward @ np.column_stack((q, q_dot))).reshape(count, -1, 2)
+    _, adjoint = model.point_map
+    fields = point_fields(model, q, q_dot)
     z, z_dot = fields[..., 0], fields[..., 1]
     strain, kinematic = element.STRAIN_FIELDS, element.KINEMATIC_FIELDS
     grad, rate = energy.strain_energy_gradient(z[:, strain], z_dot[:, strain], points)
@@ -195,10 +187,9 @@ def restoring_and_strain_tangent(model: FemModel, q: np.ndarray) -> tuple[np.nda
     mesh = model.mesh
     strain = element.strain_arrays(mesh, q, model.points)
     f_cf, k_cf = element.centrifugal_arrays(mesh, q, model.points, model.omega_rad_s, model.precone_rad)
-    k_root = model.root.stiffness_matrix(mesh.dof_count)
     k_strain = assemble_matrix(mesh, strain.stiffness)
-    return (assemble_vector(mesh, strain.force - f_cf) + k_root @ q,
-            k_strain + assemble_matrix(mesh, k_cf) + k_root, k_strain)
+    return (assemble_vector(mesh, strain.force - f_cf) + model.root_stiffness @ q,
+            k_strain + assemble_matrix(mesh, k_cf) + model.root_stiffness, k_strain)
 
 
 # Complex step: d f / d z_k = Im f(z + i h e_k) / h, exact to round-off for any h this small.
@@ -216,8 +207,8 @@ def restoring_tangents(model: FemModel, q: np.ndarray, q_dot: np.ndarray) -> tup
     """
     mesh, points = model.mesh, model.points
     n, g = mesh.gauss_x_m.shape
-    forward, _ = model.point_map
-    z, z_dot = (forward @ q).reshape(n * g, -1), (forward @ q_dot).reshape(n * g, -1)
+    fields = point_fields(model, q, q_dot)
+    z, z_dot = fields[..., 0], fields[..., 1]
     strain, kinematic = element.STRAIN_FIELDS, element.KINEMATIC_FIELDS
     rate_at = np.repeat(z_dot[:, strain], len(strain), axis=0)
     d_gradient, d_rate = _complex_step(lambda zc, p: energy.strain_energy_gradient(zc, rate_at, p),
@@ -229,8 +220,8 @@ def restoring_tangents(model: FemModel, q: np.ndarray, q_dot: np.ndarray) -> tup
     b_strain, b_kinematic = mesh.field_map[:, :, strain, :], mesh.field_map[:, :, kinematic, :]
     blocks = np.stack([weight * d_gradient, weight * d_rate]).reshape(2, n, g, len(strain), len(strain))
     k_strain, k_rate = (np.swapaxes(b_strain, 2, 3) @ blocks @ b_strain).sum(axis=2)
-    k_centrifugal = (np.swapaxes(b_kinematic, 2, 3) @ (weight * d_centrifugal).reshape(n, g, 6, 6) @ b_kinematic).sum(axis=1)
-    k_strain, k_rate, k_centrifugal = model.assemble_matrices(np.stack([k_strain, k_rate, k_centrifugal]))
+    k_centrifugal = (np.swapaxes(b_kinematic, 2, 3) @ (weight * d_centrifugal).reshape(n, g, len(kinematic), len(kinematic)) @ b_kinematic).sum(axis=1)
+    k_strain, k_rate, k_centrifugal = assemble_matrix(mesh, np.stack([k_strain, k_rate, k_centrifugal]))
     return k_strain - k_centrifugal + model.root_stiffness, k_strain, k_rate
 
 
