@@ -35,7 +35,6 @@ from __future__ import annotations
 import dataclasses
 import time
 from dataclasses import dataclass
-from functools import cached_property
 from typing import Callable
 
 import numpy as np
@@ -132,20 +131,28 @@ def span_damping_matrices(model: FemModel) -> tuple[np.ndarray, np.ndarray]:
     return matrices[0], matrices[1]
 
 
+def follower_components(sections: np.ndarray, theta: np.ndarray, sweep_m: np.ndarray) -> np.ndarray:
+    """(..., 3P): section loads (..., 3, P) (f_y, f_z in the section frame, m_x) turned into the
+    blade frame by the section angle theta (..., P), lag force, flap force and pitching moment
+    side by side; outboard of the sweep start the normal force adds f_z times the (aft) sweep
+    offset to the moment about the straight axis (module doc)."""
+    f_y, f_z = sections[..., 0, :], sections[..., 1, :]
+    c, s = np.cos(theta), np.sin(theta)
+    return np.concatenate([f_y * c - f_z * s, f_y * s + f_z * c, sections[..., 2, :] + f_z * sweep_m], axis=-1)
+
+
 @dataclass(frozen=True, eq=False)
 class ModalLoads:
     """The formulation's loads projected on a modal basis Phi (N, n), for the modal FEM's steps.
 
-    v, w, phi : (P, n) Phi's lag, flap and pitch displacements at the Gauss points, times the
-    points' quadrature weights; theta_0 : (P,) section angle of the steady state; phi_modes : (P, n)
-    the pitch at the points per modal coordinate; sweep_m : (P,) the swept tip's offset; damper,
-    pitch, static : (n,) Phi^T of the unit damper load, the unit control load (K_c on the root
-    pitch) and the steady state's static load
+    along : (3P, n) Phi's lag, flap and pitch displacements at the Gauss points, times the points'
+    quadrature weights, stacked (``follower_components`` order); theta_0 : (P,) section angle of
+    the steady state; phi_modes : (P, n) the pitch at the points per modal coordinate; sweep_m :
+    (P,) the swept tip's offset; damper, pitch, static : (n,) Phi^T of the unit damper load, the
+    unit control load (K_c on the root pitch) and the steady state's static load
     """
 
-    v: np.ndarray
-    w: np.ndarray
-    phi: np.ndarray
+    along: np.ndarray
     phi_modes: np.ndarray
     theta_0: np.ndarray
     sweep_m: np.ndarray
@@ -154,26 +161,18 @@ class ModalLoads:
     static: np.ndarray
 
     @classmethod
-    def of(cls, modal: ModalModel, maps: "PointMaps", points, sweep_m: np.ndarray, damper_unit: np.ndarray,
-           pitch_unit: np.ndarray) -> "ModalLoads":
-        basis, weight = modal.basis, points.weight_m[:, None]
-        return cls(v=weight * (maps.v @ basis), w=weight * (maps.w @ basis), phi=weight * (maps.phi @ basis),
-                   phi_modes=maps.phi @ basis, theta_0=points.twist_rad + maps.phi @ modal.q_steady, sweep_m=sweep_m,
-                   damper=basis.T @ damper_unit, pitch=basis.T @ pitch_unit, static=basis.T @ modal.static_load)
+    def of(cls, modal: ModalModel, load_map: np.ndarray, phi_map: np.ndarray, points, sweep_m: np.ndarray,
+           damper_unit: np.ndarray, pitch_unit: np.ndarray) -> "ModalLoads":
+        """``load_map`` (3P, N): the weighted nodal-load map of ``follower_components``; ``phi_map``
+        (P, N): q to the pitch at the points."""
+        basis = modal.basis
+        return cls(along=load_map @ basis, phi_modes=phi_map @ basis, theta_0=points.twist_rad + phi_map @ modal.q_steady,
+                   sweep_m=sweep_m, damper=basis.T @ damper_unit, pitch=basis.T @ pitch_unit, static=basis.T @ modal.static_load)
 
     def airloads(self, sections: np.ndarray, eta: np.ndarray) -> np.ndarray:
         """Phi^T of the nodal airloads of section loads (..., 3, P) on the states eta (..., n):
         (``FemFormulation._nodal_airloads``, projected), for one state or S of them."""
-        f_y, f_z = sections[..., 0, :], sections[..., 1, :]
-        theta = self.theta_0 + eta @ self.phi_modes.T
-        c, s = np.cos(theta), np.sin(theta)
-        along = np.concatenate([f_y * c - f_z * s, f_y * s + f_z * c, sections[..., 2, :] + f_z * self.sweep_m], axis=-1)
-        return along @ self.stacked
-
-    @cached_property
-    def stacked(self) -> np.ndarray:
-        """(3P, n): v, w and phi stacked, so that the three projections are one product."""
-        return np.vstack([self.v, self.w, self.phi])
+        return follower_components(sections, self.theta_0 + eta @ self.phi_modes.T, self.sweep_m) @ self.along
 
 
 @dataclass(frozen=True)
@@ -295,8 +294,8 @@ class FemFormulation:
         else:
             corrections = [self._pitch_unit] + ([self._damper_unit] if np.any(self._damper_unit) else [])
             self._modal = modal_model(model, steady, self.solver.modes, corrections=corrections)
-            self._projected = ModalLoads.of(self._modal, self._maps, model.points, self._sweep_m, self._damper_unit,
-                                            self._pitch_unit)
+            self._projected = ModalLoads.of(self._modal, self._load_map, self._maps.phi, model.points, self._sweep_m,
+                                            self._damper_unit, self._pitch_unit)
             load = self._modal_coordinate_load
         self._stepper = HhtStepper(self._system(None), load, 0.0, self.solver.alpha, self.solver.newton_tolerance)
 
@@ -329,6 +328,9 @@ class FemFormulation:
         model, case = self.model, self.case
         x = model.points.x_m
         self._maps = point_maps(model)
+        weight = model.points.weight_m[:, None]
+        # Virtual work of the blade-frame loads at the points: lag along v, flap along w, moment along phi.
+        self._load_map = np.vstack([weight * self._maps.v, weight * self._maps.w, weight * self._maps.phi])
         qc = np.array([model.mesh.sections.at(r).qc_offset_m for r in x])
         self._sweep_m = sweep_offset_m(x, case.tip)
         self._airloads = None if self.inputs.airloads is None else self.inputs.airloads.at_points(x, qc)
@@ -370,12 +372,8 @@ class FemFormulation:
     def _nodal_airloads(self, sections: np.ndarray, q: np.ndarray) -> np.ndarray:
         """(S, N) nodal airloads from section loads (S, 3, P) on states q (S, N), by virtual work
         (``fem.loads.distributed_loads``, here with the point maps so that S states cost one product)."""
-        f_y, f_z, m_x = sections[:, 0], sections[:, 1], sections[:, 2] + sections[:, 1] * self._sweep_m
         theta = self.model.points.twist_rad + q @ self._maps.phi.T        # section angle at the points
-        c, s = np.cos(theta), np.sin(theta)
-        weight = self.model.points.weight_m
-        return (weight * (f_y * c - f_z * s)) @ self._maps.v + (weight * (f_y * s + f_z * c)) @ self._maps.w \
-            + (weight * m_x) @ self._maps.phi
+        return follower_components(sections, theta, self._sweep_m) @ self._load_map
 
     def _damper(self, psi: float) -> float:
         return 0.0 if self.inputs.damper_force_N is None else float(self.inputs.damper_force_N(psi))
