@@ -40,11 +40,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from rotor_exudyn import swashplate as sp
 from rotor_exudyn.conventions import DEG, FT_LBF_PER_DEG
+from rotor_exudyn.plots import figure_and_axes, figure_and_panels
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "uh60a"
 PITCH_LINK_CSV = DATA / "synthetic_pitch_link_load_9017.csv"
@@ -176,25 +176,9 @@ def report(result: Result) -> None:
 
 # --- plots -----------------------------------------------------------------------------------------
 
-def _figure(width: float, height: float) -> Figure:
-    """A pyplot-free figure on the Agg canvas (no global state, nothing shown)."""
-    figure = Figure(figsize=(width, height))
-    FigureCanvasAgg(figure)
-    return figure
-
-
-def _panels(axes, width: float, height: float, count: int, **grid):
-    """(figure, axes): the caller's ``axes`` (a sequence of ``count``, or one axis), or new ones."""
-    if axes is None:
-        figure = _figure(width, height)
-        made = figure.subplots(1, count, **grid)
-        return figure, made
-    return (axes[0] if count > 1 else axes).figure, axes
-
-
 def plot_static_stiffness(result: Result, axes=None) -> Figure:
     """Blade stiffness vs the measured blade's azimuth for the three static tests (Fig. 19)."""
-    figure, axes = _panels(axes, 13, 4, 3, sharey=True)
+    figure, axes = figure_and_panels(axes, 3, (13, 4), layout=None, sharey=True)
     groups = (("collective",), ("reactionless",), ("cyclic loading 1", "cyclic loading 2"))
     for ax, names in zip(axes, groups):
         for response in result.static:
@@ -216,7 +200,7 @@ def plot_static_stiffness(result: Result, axes=None) -> Figure:
 
 def plot_servo_loads(result: Result, axes=None) -> Figure:
     """Massless servo-load waveforms and the 4/8/12/rev harmonics vs mass (Fig. 20)."""
-    figure, axes = _panels(axes, 12, 4.5, 2)
+    figure, axes = figure_and_panels(axes, 2, (12, 4.5), layout=None)
     massless = result.servo_loads[0]
     for s, name in enumerate(sp.SERVOS):
         load = massless.servo_loads_N[:, s] / 1e3
@@ -241,7 +225,7 @@ def plot_servo_loads(result: Result, axes=None) -> Figure:
 def plot_frequency_table(result: Result, ax=None) -> Figure:
     """The nine quoted frequencies beside ours, as a table figure."""
     f = result.frequencies
-    figure, ax = _panels(ax, 10, 2.4, 1)
+    figure, ax = figure_and_axes(ax, (10, 2.4), layout=None)
     ax.axis("off")
     rows = [[f"{m:g}"] + [f"{f.paper[i, k]:g} / {f.paper_form[i, k]:.2f} / {f.derived[i, k]:.2f}" for k in range(3)]
             for i, m in enumerate(f.masses_kg)]
@@ -254,7 +238,7 @@ def plot_frequency_table(result: Result, ax=None) -> Figure:
 
 def plot_trim(result: Result, ax=None) -> Figure:
     """Blade-1 root pitch over the revolution with the trimmed servo extensions."""
-    figure, ax = _panels(ax, 7, 4.5, 1)
+    figure, ax = figure_and_axes(ax, (7, 4.5), layout=None)
     for flight in result.trims:
         solution = flight.trim.solution
         target = np.radians(FLIGHTS[flight.flight][0])

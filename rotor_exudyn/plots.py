@@ -70,7 +70,7 @@ def plot_airloads_vs_azimuth(case: FlightCase, field: AirloadField, component: i
     stations = field.stations_m
     if axes is None:
         rows = math.ceil(stations.size / 3)
-        fig = _figure((11.0, 2.6 * rows + 0.8))
+        fig = new_figure((11.0, 2.6 * rows + 0.8))
         axes = np.atleast_1d(fig.subplots(rows, 3, sharex=True)).ravel()
         for unused in axes[stations.size:]:
             unused.set_visible(False)
@@ -101,7 +101,7 @@ def plot_airloads_vs_azimuth(case: FlightCase, field: AirloadField, component: i
 def plot_harmonics_vs_radius(case: FlightCase, field: AirloadField, component: int = NORMAL,
                              harmonics=DEFAULT_HARMONICS, ax=None) -> Figure:
     """Radial distribution of the harmonic amplitudes A_n (n/rev) of one component, as M^2 c."""
-    fig, ax = _figure_and_axes(ax, (7.0, 4.5))
+    fig, ax = figure_and_axes(ax, (7.0, 4.5))
     table = field.harmonics(component)
     scale = coefficient_scale(case.spec, component)
     r_over_R = table.r_m / case.spec.rotor.radius_m
@@ -119,7 +119,7 @@ def plot_harmonics_vs_radius(case: FlightCase, field: AirloadField, component: i
 
 def plot_damper_force(case: FlightCase, damper: DamperForce, ax=None) -> Figure:
     """Lag-damper force (+ tension) vs azimuth: samples and the Fourier series."""
-    fig, ax = _figure_and_axes(ax, (7.0, 4.0))
+    fig, ax = figure_and_axes(ax, (7.0, 4.0))
     psi = np.linspace(0.0, 2.0 * np.pi, CURVE_AZIMUTHS)
     series = damper.series()
     ax.plot(np.degrees(psi), series.evaluate(psi) / 1e3, "-", color="C1", lw=1.0,
@@ -156,17 +156,32 @@ def write_flight_case_plots(case: FlightCase, field: AirloadField,
     return paths
 
 
-def _figure(size: tuple[float, float]) -> Figure:
-    fig = Figure(figsize=size, layout="constrained")
+def new_figure(size: tuple[float, float], layout: str | None = "constrained") -> Figure:
+    """A figure on the Agg canvas: no pyplot state, nothing shown."""
+    fig = Figure(figsize=size, layout=layout)
     FigureCanvasAgg(fig)
     return fig
 
 
-def _figure_and_axes(ax, size: tuple[float, float]):
+def figure_and_axes(ax, size: tuple[float, float], layout: str | None = "constrained"):
+    """(figure, axis): the caller's ``ax``, or a new figure with one axis."""
     if ax is not None:
         return ax.figure, ax
-    fig = _figure(size)
+    fig = new_figure(size, layout)
     return fig, fig.add_subplot()
+
+
+def figure_and_panels(axes, count: int, size: tuple[float, float], rows: int = 1, columns: int | None = None,
+                      layout: str | None = "constrained", **grid):
+    """(figure, flat list of ``count`` axes): the caller's ``axes`` (any array of them), or a new
+    rows x columns grid."""
+    if axes is not None:
+        axes = list(np.ravel(axes))
+        if len(axes) < count:
+            raise ValueError(f"need {count} axes, got {len(axes)}")
+        return axes[0].figure, axes
+    fig = new_figure(size, layout)
+    return fig, list(fig.subplots(rows, columns or count, squeeze=False, **grid).ravel())
 
 
 # ------------------------------------------------------------------------------------------------
@@ -186,22 +201,10 @@ PHASE_CONVENTION = "f($\\psi$) = A$_0$ + $\\Sigma$ A$_n$ cos(n$\\psi$ + $\\phi_n
 MOMENT_HARMONICS = (1, 2, 3, 4, 5)
 
 
-def _panels(axes, count: int, size: tuple[float, float], rows: int = 1, columns: int | None = None, **kw):
-    """(figure, flat list of ``count`` axes): the given ``axes``, or a new grid."""
-    if axes is not None:
-        axes = list(np.ravel(axes))
-        if len(axes) < count:
-            raise ValueError(f"need {count} axes, got {len(axes)}")
-        return axes[0].figure, axes
-    fig = _figure(size)
-    grid = fig.subplots(rows, columns or count, squeeze=False, **kw)
-    return fig, list(grid.ravel())
-
-
 def plot_root_angles(loads, title: str, axes=None) -> Figure:
     """Root flap, lag and pitch angles vs azimuth (paper Figs. 7 and 14), steady value removed and
     stated in each panel's title. ``axes``: three axes to draw on."""
-    fig, axes = _panels(axes, 3, (11, 3.6))
+    fig, axes = figure_and_panels(axes, 3, (11, 3.6))
     psi = np.degrees(loads.psi_rad)
     for ax, (values, name) in zip(axes, ((loads.root_flap_rad, "root flap"), (loads.root_lag_rad, "root lag"),
                                          (loads.root_pitch_rad, "root pitch"))):
@@ -223,7 +226,7 @@ def plot_moment_waveforms(loads, kind: str, title: str, axes=None) -> Figure:
     count = len(loads.station_r_over_R)
     columns = 3
     rows = math.ceil(count / columns)
-    fig, axes = _panels(axes, count, (11, 2.7 * rows), rows, columns, sharex=True)
+    fig, axes = figure_and_panels(axes, count, (11, 2.7 * rows), rows, columns, sharex=True)
     psi = np.degrees(loads.psi_rad)
     for ax, r, row in zip(axes, loads.station_r_over_R, values):
         ax.plot(psi, row - row.mean())
@@ -244,7 +247,7 @@ def plot_moment_harmonics(loads, kind: str, title: str, orders=MOMENT_HARMONICS,
     unwrapped along the span, the phase convention on the figure. ``axes``: two axes."""
     from rotor_exudyn.analysis.harmonics import harmonics
 
-    fig, (amplitude_ax, phase_ax) = _panels(axes, 2, (10, 4.2))
+    fig, (amplitude_ax, phase_ax) = figure_and_panels(axes, 2, (10, 4.2))
     values = getattr(loads, kind)
     tables = [harmonics(row, max(orders)) for row in values]
     r = loads.station_r_over_R
@@ -268,7 +271,7 @@ def plot_pitch_link(loads, title: str, axes=None) -> Figure:
     17c-d), the steady value in the title. ``axes``: two axes."""
     from rotor_exudyn.analysis.harmonics import harmonics
 
-    fig, (wave_ax, bar_ax) = _panels(axes, 2, (10, 3.9))
+    fig, (wave_ax, bar_ax) = figure_and_panels(axes, 2, (10, 3.9))
     load = loads.pitch_link_N
     h = harmonics(load, 10)
     wave_ax.plot(np.degrees(loads.psi_rad), load - load.mean())
@@ -335,7 +338,7 @@ def plot_comparison(loads: dict, quantity: str, title: str, harmonic_orders=MOME
     signals = {name: [(r, s) for q, r, s in load_signals(result) if q == quantity] for name, result in loads.items()}
     stations = [r for r, _ in signals[names[0]]]
     unit = "N" if quantity == "pitch_link_N" else "N m"
-    fig, flat = _panels(axes, 2 * len(stations), (11, 2.5 * len(stations) + 0.9), len(stations), 2)
+    fig, flat = figure_and_panels(axes, 2 * len(stations), (11, 2.5 * len(stations) + 0.9), len(stations), 2)
     axes = np.array(flat[:2 * len(stations)]).reshape(len(stations), 2)
     width = 0.8 / len(names)
     for row, (wave_ax, bar_ax) in enumerate(axes):
@@ -388,7 +391,7 @@ SWEEP_OUTPUT_LABELS = {
 def plot_sweep_output(result, output: str, axis_key: str, ax=None) -> Figure:
     """One key output of a sweep against one numeric axis; runs that failed are left out and
     runs that did not converge are drawn hollow."""
-    fig, ax = _figure_and_axes(ax, (6.0, 4.0))
+    fig, ax = figure_and_axes(ax, (6.0, 4.0))
     column = f"param:{axis_key}"
     for status, style in (("converged", dict(marker="o", linestyle="none")),
                           ("not converged", dict(marker="o", linestyle="none", markerfacecolor="none"))):

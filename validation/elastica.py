@@ -35,7 +35,6 @@ from pathlib import Path
 import numpy as np
 import exudyn as exu
 import exudyn.itemInterface as eii
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from rotor_exudyn.conventions import FT, FT_LBF, LBF_FT2
@@ -47,6 +46,7 @@ from rotor_exudyn.multibody.beam import (
     uniform_beam_geometry,
 )
 from rotor_exudyn.multibody.static import absolute_tolerance_for, solve_static
+from rotor_exudyn.plots import figure_and_panels
 from rotor_exudyn.reference.elastica import (
     TipForceElastica,
     tip_force_elastica,
@@ -245,14 +245,10 @@ def to_json(result: ElasticaResult, rows: tuple[ConvergenceRow, ...] = ()) -> di
 
 def plot_elastica(result: ElasticaResult, axes=None) -> Figure:
     """The paper's Fig. 3 cases: the deformed line under the tip moment, and the tip response vs
-    PL^2/EI. ``axes``: a 2 x 2 array of axes to draw on."""
-    if axes is None:
-        fig = Figure(figsize=(10, 8), layout="constrained")
-        FigureCanvasAgg(fig)
-        axes = fig.subplots(2, 2)
-    fig = axes[0, 0].figure
+    PL^2/EI. ``axes``: four axes to draw on (a 2 x 2 array or a list)."""
+    fig, axes = figure_and_panels(axes, 4, (10, 8), 2, 2)
     case = result.case
-    ax = axes[0, 0]
+    ax = axes[0]
     s = np.linspace(0.0, case.length_m, 400)
     circle = tip_moment_circle(case.length_m, case.bending_stiffness_Nm2, case.tip_moment_Nm, s)
     ax.plot(circle[:, 0], circle[:, 2], "k-", label="exact: circle of radius EI/M")
@@ -268,9 +264,9 @@ def plot_elastica(result: ElasticaResult, axes=None) -> Figure:
     exact = [tip_force_elastica(a) for a in a_fine]
     a_pts = [p.computed.load_parameter for p in result.tip_force]
     panels = [
-        (axes[0, 1], "tip_rotation_rad", "tip rotation theta_b [rad]", "(b) tip rotation"),
-        (axes[1, 0], "w_over_L", "tip deflection w/L [-]", "(c) vertical tip deflection"),
-        (axes[1, 1], "u_over_L", "axial foreshortening u/L [-]", "(d) axial foreshortening"),
+        (axes[1], "tip_rotation_rad", "tip rotation theta_b [rad]", "(b) tip rotation"),
+        (axes[2], "w_over_L", "tip deflection w/L [-]", "(c) vertical tip deflection"),
+        (axes[3], "u_over_L", "axial foreshortening u/L [-]", "(d) axial foreshortening"),
     ]
     for ax, field, label, title in panels:
         ax.plot(a_fine, [getattr(e, field) for e in exact], "k-", label="exact elastica (elliptic integrals)")

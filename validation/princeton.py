@@ -39,7 +39,6 @@ from pathlib import Path
 import numpy as np
 import exudyn as exu
 import exudyn.itemInterface as eii
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from rotor_exudyn.conventions import DEG, INCH, LBF, PSI
@@ -51,6 +50,7 @@ from rotor_exudyn.multibody.beam import (
     uniform_beam_geometry,
 )
 from rotor_exudyn.multibody.static import absolute_tolerance_for, solve_static
+from rotor_exudyn.plots import figure_and_panels
 
 REFERENCE_TOLERANCE = 0.01   # of the reference's largest tip displacement component
 SHEAR_CORRECTION = 5.0 / 6.0
@@ -266,17 +266,9 @@ def to_json(result: PrincetonResult) -> dict:
     }
 
 
-def _axes(axes, count: int, size):
-    if axes is None:
-        fig = Figure(figsize=size, layout="constrained")
-        FigureCanvasAgg(fig)
-        axes = fig.subplots(1, count)
-    return axes[0].figure, axes
-
-
 def plot_table1(result: PrincetonResult, measured: tuple[TipDeflection, ...] = (), axes=None) -> Figure:
     """Fig. 5-like: flap w/L, lag v/L and twist vs pitch for each Table-1 load (three axes)."""
-    fig, axes = _axes(axes, 3, (14, 4.8))
+    fig, axes = figure_and_panels(axes, 3, (14, 4.8))
     fields = (("tip_flap_m", "flap w/L [-]", True), ("tip_lag_m", "lag v/L [-]", True), ("tip_twist_deg", "tip twist [deg]", False))
     table1 = [c for c in result.cases if c.configuration == "table1"]
     loads = sorted({c.load_N for c in table1})
@@ -302,7 +294,7 @@ def plot_table1(result: PrincetonResult, measured: tuple[TipDeflection, ...] = (
 
 def plot_ansys(result: PrincetonResult, axes=None) -> Figure:
     """Tip flap and lag against the ANSYS reference vs pitch (two axes)."""
-    fig, axes = _axes(axes, 2, (10, 4.8))
+    fig, axes = figure_and_panels(axes, 2, (10, 4.8))
     ansys = [c for c in result.cases if c.configuration == "ansys_reference"]
     for ax, field, ref_field, label in ((axes[0], "tip_flap_m", "flap_m", "tip flap (flexible axis) [m]"),
                                         (axes[1], "tip_lag_m", "lag_m", "tip lag (stiff axis) [m]")):

@@ -23,11 +23,11 @@ from pathlib import Path
 
 import numpy as np
 import scipy.linalg
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from rotor_exudyn.fem import build_model, modes, steady_state
 from rotor_exudyn.inputs import load_case
+from rotor_exudyn.plots import figure_and_axes
 from rotor_exudyn.validation.uniform_blade import uniform_case
 
 LENGTH_M, MASS_KG_PER_M, EI_NM2 = 6.0, 10.0, 2.0e5
@@ -130,10 +130,7 @@ def report(result: RotatingBeamResult) -> None:
 
 def plot_frequencies(result: RotatingBeamResult, ax=None) -> Figure:
     """FEM and Ritz flap frequencies against the rotor speed parameter lambda."""
-    if ax is None:
-        fig = Figure(figsize=(6, 4), layout="constrained")
-        FigureCanvasAgg(fig)
-        ax = fig.add_subplot()
+    _, ax = figure_and_axes(ax, (6, 4))
     lam = [row.lam for row in result.rows]
     for mode in range(3):
         line, = ax.plot(lam, [row.ritz[mode] for row in result.rows], "-", lw=1, label=f"Ritz, flap {mode + 1}")

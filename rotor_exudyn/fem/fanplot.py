@@ -106,15 +106,9 @@ def plot_fan(fan: FanPlot, reference: ReferenceFanPlot | None = None, max_per_re
     """Two panels: frequency / Omega_0 and frequency in Hz over Omega / Omega_0, with n/rev rays;
     optionally a reference fan plot (dashed) and a table of frequencies at 100 % speed [/rev]
     (stars). The legend sits below the panels, off the data. ``axes``: two axes to draw on."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
+    from rotor_exudyn.plots import figure_and_panels
 
-    if axes is None:
-        figure = Figure(figsize=(13, 6.5), layout="constrained")
-        FigureCanvasAgg(figure)
-        axes = figure.subplots(1, 2)
-    ax_rev, ax_hz = axes
-    figure = ax_rev.figure
+    figure, (ax_rev, ax_hz) = figure_and_panels(axes, 2, (13, 6.5))
     s = fan.speed_fraction
     rev_hz = fan.nominal_omega_rad_s / (2.0 * np.pi)
     colours = {"flap": "tab:blue", "lag": "tab:red", "torsion": "tab:green", "axial": "tab:gray"}
