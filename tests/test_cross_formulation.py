@@ -51,10 +51,11 @@ def test_the_modal_march_converges_onto_the_harmonic_balance_at_second_order(cas
         assert march.converged
         reference = formulation("modal", case, airloads, settings).harmonic_balance(TARGET).loads
         errors.append(max(harmonic_difference(march.loads[0], reference).values()))
-    # HHT's period error (omega h)^2 / 12 at 5/rev is 6e-4 at 360 steps, amplified 14 times by the
-    # first torsion mode at 4.82/rev (omega^2 / |omega_k^2 - omega^2|): 9e-3 (measured 7.5e-3 in the
-    # torsion moment, 2.8e-2 at 180 steps); the periodicity tolerance 1e-5 leaves a floor far below.
-    assert errors[1] < 9e-3
+    # HHT's period error (omega h)^2 / 12 at 5/rev is 6e-4 at 360 steps, amplified at most 14 times
+    # by the first torsion mode at 4.82/rev (omega^2 / |omega_k^2 - omega^2|): 9e-3 if all the
+    # response were 5/rev; measured 1.74e-3 (6.8e-3 at 180 steps), the periodicity tolerance 1e-5
+    # leaving a floor far below.
+    assert errors[1] < 2.5e-3
     assert np.log2(errors[0] / errors[1]) == pytest.approx(2.0, abs=0.15)
 
 
@@ -76,10 +77,7 @@ def test_the_three_formulations_agree_on_the_test_blade(marches):
     Multibody (measured 2.2 % flap, 22 % chord, 0.75 % torsion, 1.3 % pitch link):
     * flap 3 %: the multibody 1/rev flapping is 2.7 % larger (1.46 against 1.42 deg), with 20, 40 or
       60 elements alike, so it is the formulations', not the mesh's;
-    * chord 25 %: the test blade's 1/rev chord moment (about 50 N m) is a small in-plane effect of the
-      flapping that the two formulations give 36 % apart under a lift alone, while under a chord
-      force alone they agree within 1 % (not explained yet: what was ruled out is in
-      docs/formulation_comparison.md);
+    * chord: a known, unexplained difference, asserted apart (the next test);
     * torsion 1.2 % and pitch link 2 %: the 5/rev torsion, which the linear elements' lumped pitch
       inertia places differently near the first torsion mode (4.5/rev).
     Modal (measured 0.66 % flap, 7.8 % chord, 0.59 % torsion, 0.26 % pitch link): the constant
@@ -90,13 +88,22 @@ def test_the_three_formulations_agree_on_the_test_blade(marches):
     multibody = harmonic_difference(marches["multibody"], reference)
     modal = harmonic_difference(marches["modal"], reference)
     assert multibody["flap_moment_Nm"] < 0.03
-    assert multibody["chord_moment_Nm"] < 0.25
     assert multibody["torsion_Nm"] < 0.012
     assert multibody["pitch_link_N"] < 0.02
     assert modal["flap_moment_Nm"] < 0.01
     assert modal["chord_moment_Nm"] < 0.10
     assert modal["torsion_Nm"] < 0.01
     assert modal["pitch_link_N"] < 0.005
+
+
+def test_the_test_blades_chord_moment_differs_by_a_known_unexplained_amount(marches):
+    """KNOWN DISCREPANCY, not agreement: the test blade's 1/rev chord moment (about 50 N m) is a
+    small in-plane effect of the flapping that the multibody model and the FEM give 36 % apart
+    under a lift alone, while under a chord force alone they agree within 1 %. Not explained yet
+    (what was ruled out: docs/formulation_comparison.md). The bound, set at the measured 22 % of
+    the group scale, only keeps the difference from growing unnoticed."""
+    multibody = harmonic_difference(marches["multibody"], marches["fem"])
+    assert multibody["chord_moment_Nm"] < 0.25
 
 
 def test_the_modal_fem_approaches_the_full_fem_as_modes_are_added(case, airloads, marches):
@@ -110,7 +117,7 @@ def test_the_modal_fem_approaches_the_full_fem_as_modes_are_added(case, airloads
         difference = harmonic_difference(balance.loads, marches["fem"])
         errors.append((difference["flap_moment_Nm"], difference["torsion_Nm"]))
     flap, torsion = zip(*errors)
-    assert torsion[0] > 10 * torsion[1] > 10 * torsion[2] and torsion[2] < 0.6 * torsion[1]
+    assert torsion[0] > 10 * torsion[1] and torsion[2] < 0.6 * torsion[1]
     assert flap[2] <= flap[1] <= flap[0]
     assert flap[2] < 0.01 and torsion[2] < 0.012
 

@@ -156,32 +156,40 @@ class _Oscillator:
 def test_a_damping_change_leaves_no_lasting_error(linear):
     """A step of the damping mid-march (what the flight's settling phases do). The stepper keeps
     the state, acceleration and force balance of the last step, which costs the step across the
-    change first-order accuracy; the error it starts decays with the transient. Long after it
-    (18 s at a decay rate of 0.4 /s), the march converges at second order onto the exact
-    piecewise solution (scipy's adaptive integrator at 1e-12)."""
+    change first-order accuracy: 1 s after it the march converges at first order (measured 0.86
+    and 0.93 between h = 0.02, 0.01 and 0.005 s), so no error of fixed size is left at the change.
+    The error decays with the transient: long after it (18 s at a decay rate of 0.4 /s) the march
+    converges at second order. Reference: the exact piecewise solution (scipy's adaptive
+    integrator at 1e-12)."""
     from scipy.integrate import solve_ivp
 
     from rotor_exudyn.fem.integrate import HhtStepper
 
     load = lambda t, y: np.array([np.sin(3.0 * t)])  # noqa: E731
-    before, after, switch, end = 2.0, 0.8, 2.0, 20.0
+    before, after, switch = 2.0, 0.8, 2.0
 
-    state = [1.0, 0.0]
-    for c, (t0, t1) in ((before, (0.0, switch)), (after, (switch, end))):
-        rhs = lambda t, x, c=c: [x[1], np.sin(3.0 * t) - c * x[1] - 4.0 * x[0]]  # noqa: E731
-        state = solve_ivp(rhs, (t0, t1), state, rtol=1e-12, atol=1e-14).y[:, -1]
+    def exact(end):
+        state = [1.0, 0.0]
+        for c, (t0, t1) in ((before, (0.0, switch)), (after, (switch, end))):
+            rhs = lambda t, x, c=c: [x[1], np.sin(3.0 * t) - c * x[1] - 4.0 * x[0]]  # noqa: E731
+            state = solve_ivp(rhs, (t0, t1), state, rtol=1e-12, atol=1e-14).y[:, -1]
+        return state[0]
 
-    errors = []
-    for steps in (1000, 2000):
-        h = end / steps
+    def march_error(end, h):
         system = _Oscillator(before, linear)
         stepper = HhtStepper(system, load, 0.0, alpha=-0.1, tolerance=1e-10)
-        for k in range(steps):
+        for k in range(round(end / h)):
             if k == round(switch / h):
                 system.damping = after
                 stepper.refresh()
             stepper.step(h)
-        errors.append(abs(stepper.y[0] - state[0]))
+        return abs(stepper.y[0] - exact(end))
+
+    soon = [march_error(3.0, h) for h in (0.01, 0.005)]
+    # first order right after the change: 4.1e-4 at h = 0.01 s, 0.2 % of the 0.18 response amplitude
+    assert soon[0] < 5e-4
+    assert np.log2(soon[0] / soon[1]) == pytest.approx(1.0, abs=0.2)
+    late = [march_error(20.0, h) for h in (0.02, 0.01)]
     # the forced response's amplitude is 0.18; HHT's phase error at h = 0.01 s is about 3e-4 of it
-    assert errors[1] < 1e-4
-    assert np.log2(errors[0] / errors[1]) == pytest.approx(2.0, abs=0.1)
+    assert late[1] < 1e-4
+    assert np.log2(late[0] / late[1]) == pytest.approx(2.0, abs=0.1)

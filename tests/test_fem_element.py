@@ -187,8 +187,8 @@ def test_the_residual_path_gives_the_tangent_path_force_and_strain_rate():
         q_dot = rng.standard_normal(model.dof_count)
         restoring, _, k_strain = restoring_and_strain_tangent(model, q)
         residual, strain_rate = restoring_force(model, q, q_dot)
-        assert np.abs(residual - restoring).max() <= 1e-12 * np.abs(restoring).max()
-        assert np.abs(strain_rate - k_strain @ q_dot).max() <= 1e-12 * np.abs(strain_rate).max()
+        assert np.abs(residual - restoring).max() <= 1e-14 * np.abs(restoring).max()
+        assert np.abs(strain_rate - k_strain @ q_dot).max() <= 1e-14 * np.abs(strain_rate).max()
 
 
 def test_complex_step_tangents_equal_the_jets_and_differentiate_the_strain_rate():
@@ -209,8 +209,8 @@ def test_complex_step_tangents_equal_the_jets_and_differentiate_the_strain_rate(
         q_dot = rng.standard_normal(model.dof_count)
         _, tangent_ref, k_strain_ref = restoring_and_strain_tangent(model, q)
         tangent, k_strain, k_rate = restoring_tangents(model, q, q_dot)
-        assert np.abs(tangent - tangent_ref).max() <= 1e-12 * np.abs(tangent_ref).max()
-        assert np.abs(k_strain - k_strain_ref).max() <= 1e-12 * np.abs(k_strain_ref).max()
+        assert np.abs(tangent - tangent_ref).max() <= 1e-14 * np.abs(tangent_ref).max()
+        assert np.abs(k_strain - k_strain_ref).max() <= 1e-14 * np.abs(k_strain_ref).max()
         direction, step = rng.standard_normal(model.dof_count), 1e-5
         ahead = restoring_force(model, q + step * direction, q_dot)[1]
         behind = restoring_force(model, q - step * direction, q_dot)[1]

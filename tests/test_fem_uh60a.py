@@ -167,7 +167,8 @@ def test_the_root_hardware_estimate_adds_the_shell_inertia_of_the_tabulated_mass
     from rotor_exudyn.validation.uh60a_torsion import ROOT_HARDWARE, with_root_hardware
 
     estimate = ROOT_HARDWARE[0]
-    assert estimate.gyration_m == pytest.approx(np.sqrt((0.527**2 / 16 + (0.095 * 0.527 / 2) ** 2) / 2), rel=1e-12)
+    # data/uh60a/README.md states k = 95 mm for this shell (to its printed millimetre)
+    assert estimate.gyration_m == pytest.approx(0.095, abs=5e-4)
     case = load_case(CASE)
     _, added = with_root_hardware(case, estimate)
     s = case.blade.sections

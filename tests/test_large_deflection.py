@@ -21,8 +21,9 @@ def points(tmp_path_factory):
 def test_the_fem_gives_linear_theory_under_a_dead_tip_force(points):
     for p in points:
         # cubic Hermite elements are exact for a tip load, and a transverse dead load puts no tension
-        # in the beam: measured 1e-8 (Newton's tolerance)
-        assert p.fem_w_over_L == pytest.approx(p.load_parameter / 3.0, rel=1e-6)
+        # in the beam; what is left grows as the load squared (7e-11 at P L^2/EI = 0.05, 9.7e-9 at
+        # 0.6): a second-order coupling through the finite EA, not Newton's tolerance
+        assert p.fem_w_over_L == pytest.approx(p.load_parameter / 3.0, rel=3e-8)
 
 
 def test_the_fem_is_within_half_a_percent_of_the_elastica_below_seven_percent_tip_deflection(points):
