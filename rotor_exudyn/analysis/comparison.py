@@ -56,9 +56,7 @@ def load_signals(loads: BladeLoads) -> list[tuple[str, float | None, np.ndarray]
 
 def complex_harmonics(samples: np.ndarray) -> np.ndarray:
     """c_1..c_5 = A_n exp(i phase_n) of one revolution."""
-    h = harmonics(samples, max(COMPARED_HARMONICS))
-    orders = np.array(COMPARED_HARMONICS)
-    return h.amplitude[orders] * np.exp(1j * h.phase_rad[orders])
+    return harmonics(samples, max(COMPARED_HARMONICS)).complex[list(COMPARED_HARMONICS)]
 
 
 def differences(loads: dict[str, BladeLoads], reference: str) -> list[LoadDifference]:

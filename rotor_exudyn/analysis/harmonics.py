@@ -35,6 +35,11 @@ class Harmonics:
     def steady(self) -> float:
         return float(self.amplitude[0])
 
+    @property
+    def complex(self) -> np.ndarray:
+        """(n_max+1,) the complex coefficients A_n exp(i phase_n) (A_0 real)."""
+        return self.amplitude * np.exp(1j * self.phase_rad)
+
     def evaluate(self, psi_rad) -> np.ndarray:
         """The truncated series at azimuths ``psi_rad``."""
         psi = np.asarray(psi_rad, dtype=float)

@@ -33,8 +33,7 @@ CONTRACTION_WINDOW = 3
 
 def complex_harmonics(signal: np.ndarray, n: int) -> np.ndarray:
     """A_k exp(i phase_k), k = 0..n, of one revolution of samples."""
-    h = harmonics(signal, n)
-    return h.amplitude * np.exp(1j * h.phase_rad)
+    return harmonics(signal, n).complex
 
 
 def periodic_change(previous: list[np.ndarray], current: list[np.ndarray], groups: list[str]) -> float:
