@@ -118,12 +118,13 @@ class Result:
 def frequency_table(params: sp.SwashplateParameters) -> FrequencyTable:
     masses = tuple(sp.PAPER_FREQUENCIES_PER_REV)
 
-    def table(rotation_terms: str, with_pitch_links: bool = False) -> np.ndarray:
+    def table(rotation_terms: sp.RotationTerms, with_pitch_links: bool = False) -> np.ndarray:
         return np.array([sp.natural_frequencies_per_rev(sp.build_dynamics(params, m, rotation_terms, with_pitch_links))
                          for m in masses])
 
     return FrequencyTable(masses, np.array([sp.PAPER_FREQUENCIES_PER_REV[m] for m in masses]),
-                          table("paper"), table("gyroscopic"), table("paper", with_pitch_links=True))
+                          table(sp.RotationTerms.PAPER), table(sp.RotationTerms.GYROSCOPIC),
+                          table(sp.RotationTerms.PAPER, with_pitch_links=True))
 
 
 def run(parameters: Path = sp.DEFAULT_PARAMETERS, pitch_link_csv: Path = PITCH_LINK_CSV, masses_kg=MASSES_KG,

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from rotor_exudyn.analysis.harmonics import harmonics, remove_steady
+from rotor_exudyn.analysis.harmonics import harmonics, periodic_shift, remove_steady
 
 
 def test_known_series_is_recovered_exactly():
@@ -27,3 +27,16 @@ def test_negative_steady_and_nyquist_guard():
 
 def test_remove_steady():
     assert np.allclose(remove_steady([1.0, 2.0, 3.0]), [-1.0, 0.0, 1.0])
+
+
+@pytest.mark.parametrize("samples, fraction", [(360, 0.25), (90, 0.25), (91, 0.25), (91, 0.1234)])
+def test_periodic_shift_is_the_band_limited_series_at_the_shifted_azimuth(samples, fraction):
+    """f(psi + 2 pi fraction) of a series below Nyquist, against the series itself: exact sample
+    shifts (360 and 90 samples, a quarter turn) and Fourier shifts (91 samples) to round-off."""
+    psi = 2.0 * np.pi * np.arange(samples) / samples
+
+    def series(angle):
+        return 3.0 + 2.0 * np.cos(angle + 0.4) - 1.5 * np.sin(3.0 * angle - 1.1) + 0.5 * np.cos(7.0 * angle)
+
+    shifted = periodic_shift(series(psi), fraction)
+    np.testing.assert_allclose(shifted, series(psi + 2.0 * np.pi * fraction), rtol=0.0, atol=1e-13)

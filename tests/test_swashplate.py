@@ -188,7 +188,7 @@ def test_massless_servo_loads_equal_the_static_force_transfer(params):
     assert solution.servo_loads_N[::15] == pytest.approx(expected, rel=1e-9, abs=1e-9 * np.abs(load).max())
 
 
-@pytest.mark.parametrize("rotation_terms", sp.ROTATION_TERMS)
+@pytest.mark.parametrize("rotation_terms", list(sp.RotationTerms))
 def test_servo_loads_balance_the_pitch_link_loads_and_the_inertia_at_every_instant(params, rotation_terms):
     dynamics = sp.build_dynamics(params, 75.0, rotation_terms)
     solution = sp.solve_servo_loads(dynamics, params, synthetic_load(np.arange(360) * DEG))

@@ -12,6 +12,7 @@ Fourier coefficients c_n = (2 / N) sum_k f_k exp(-i n psi_k) give A_n exp(i phas
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
@@ -78,3 +79,48 @@ def remove_steady(samples) -> np.ndarray:
     """The waveform with its mean (the 0/rev harmonic) removed, as in the paper's figures."""
     f = np.asarray(samples, dtype=float)
     return f - f.mean()
+
+
+def periodic_shift(samples, fraction: float) -> np.ndarray:
+    """f(psi + 2 pi fraction) from one revolution of uniform samples f(2 pi j / n), j = 0..n-1.
+
+    An exact sample shift when ``fraction * n`` is whole, otherwise the band-limited (Fourier)
+    shift of the samples.
+    """
+    values = np.asarray(samples, dtype=float)
+    n = values.size
+    steps = fraction * n
+    if abs(steps - round(steps)) < 1e-12:
+        return np.roll(values, -int(round(steps)))
+    spectrum = np.fft.rfft(values)
+    return np.fft.irfft(spectrum * np.exp(2j * np.pi * fraction * np.arange(spectrum.size)), n)
+
+
+def fourier_differentiation_matrix(n_points: int) -> np.ndarray:
+    """Spectral d/dpsi on n (odd) equispaced points of one period (Trefethen, Spectral Methods in MATLAB, ch. 3)."""
+    if n_points % 2 == 0 or n_points < 3:
+        raise ValueError(f"n_points must be odd and >= 3, got {n_points}")
+    offset = np.arange(n_points)[:, None] - np.arange(n_points)[None, :]
+    with np.errstate(divide="ignore"):
+        matrix = 0.5 * (-1.0) ** offset / np.sin(offset * np.pi / n_points)
+    matrix[offset == 0] = 0.0
+    return matrix
+
+
+def periodic_interpolant(psi_deg, values) -> Callable[[np.ndarray], np.ndarray]:
+    """Band-limited (Fourier) interpolant of uniformly sampled one-revolution data, psi from 0.
+
+    The airloads' integrated root moment reaches the 7-DOF swashplate model through this.
+    """
+    samples = np.asarray(values, dtype=float)
+    n = samples.size
+    spectrum = np.fft.rfft(samples) / n
+    orders = np.arange(spectrum.size)
+    weight = np.where((orders == 0) | ((n % 2 == 0) & (orders == n // 2)), 1.0, 2.0)
+    start = np.radians(float(np.asarray(psi_deg, dtype=float)[0]))
+
+    def evaluate(psi_rad):
+        phase = np.multiply.outer(np.asarray(psi_rad, dtype=float) - start, orders)
+        return (np.exp(1j * phase) * (weight * spectrum)).real.sum(axis=-1)
+
+    return evaluate

@@ -16,7 +16,7 @@ from rotor_exudyn.atomic import write_text_atomic
 from rotor_exudyn.cli.common import check_output_file
 from rotor_exudyn.conventions import DEG, FT_LBF_PER_DEG
 from rotor_exudyn.swashplate import (
-    DEFAULT_PARAMETERS, PAPER_FREQUENCIES_PER_REV, ROTATION_TERMS, STATIC_CASES, build_dynamics,
+    DEFAULT_PARAMETERS, PAPER_FREQUENCIES_PER_REV, STATIC_CASES, RotationTerms, build_dynamics,
     load_parameters, load_pitch_link_loads, natural_frequencies_per_rev, solve_servo_loads, static_response,
 )
 
@@ -31,12 +31,12 @@ def add_cli(commands: argparse._SubParsersAction) -> None:
     loads = actions.add_parser("servo-loads", parents=[common], help="servo loads under phase-shifted pitch-link loads")
     loads.add_argument("--pitch-link-loads", metavar="FILE", type=Path, required=True, help="CSV psi_deg,P_N of blade 1 over one revolution")
     loads.add_argument("--mass-kg", metavar="KG", type=_mass_kg, required=True, help="swashplate mass [kg], >= 0 (0: pure force transfer)")
-    loads.add_argument("--rotation-terms", choices=ROTATION_TERMS, default="gyroscopic",
+    loads.add_argument("--rotation-terms", choices=[terms.value for terms in RotationTerms], default=RotationTerms.GYROSCOPIC.value,
                             help="swashplate rotation terms: derived gyroscopic, as printed in the paper, or none [gyroscopic]")
     loads.set_defaults(handler=_cli_servo_loads)
     frequencies = actions.add_parser("frequencies", parents=[common], help="swashplate natural frequencies")
     frequencies.add_argument("--mass-kg", metavar="KG", type=_positive_mass_kg, required=True, help="swashplate mass [kg], > 0")
-    frequencies.add_argument("--rotation-terms", choices=ROTATION_TERMS, default="gyroscopic",
+    frequencies.add_argument("--rotation-terms", choices=[terms.value for terms in RotationTerms], default=RotationTerms.GYROSCOPIC.value,
                             help="swashplate rotation terms: derived gyroscopic, as printed in the paper, or none [gyroscopic]")
     frequencies.set_defaults(handler=_cli_frequencies)
     static = actions.add_parser("static", parents=[common], help="static blade stiffness vs azimuth (Fig. 19)")
