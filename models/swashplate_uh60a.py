@@ -22,9 +22,10 @@ Source
 
 Inputs (SI; provenance of every number in the files)
     data/uh60a/swashplate.toml: servo stiffnesses 1.5e7, 0.45e7, 0.58e7 N/m (paper), servo damping
-    (estimated), pitch-link stiffness 2.745e6 N/m and root spring 1090 ft lb/deg (paper, giving
-    the horn arm h = 0.1756 m), radii r = r_s = 0.3146 m (estimated), mass 75 kg (paper), tilt
-    gyration ratio kappa (identified), Omega = 27 rad/s (paper).
+    (estimated), servo radius r_s = r (estimated), mass 75 kg (paper), tilt gyration ratio kappa
+    (identified); the pitch links from the rotor case it names, data/uh60a/blade.toml: stiffness
+    2.745e6 N/m and root spring 1090 ft lb/deg (paper, giving the horn arm h = 0.1756 m), phase
+    33 deg 56' (paper), foot radius r = 0.4142 m (estimated), Omega = 27 rad/s (paper).
     data/uh60a/synthetic_pitch_link_load_9017.csv: a SYNTHETIC pitch-link load (Fourier series,
     not flight data; the measured loads are not public).
     data/uh60a/c8534, c9017: the flight cases; their airloads (SYNTHETIC stand-ins, as their files

@@ -452,3 +452,71 @@ def test_model_script_runs_and_writes_its_plots(tmp_path):
     assert "synthetic" in (result.pitch_link_provenance or "")
     for flight in result.trims:
         assert np.degrees(flight.trim.achieved_rad) == pytest.approx(script.FLIGHTS[flight.flight][0], abs=0.05)
+
+
+# --- one pitch-link geometry for the blade and the swashplate ------------------------------------
+
+def test_the_multibody_blade_builds_the_pitch_link_the_swashplate_model_reads(params):
+    """The Exudyn link of each blade of the bundled rotor runs from the horn to the foot that the
+    swashplate model uses: foot at psi_k + phi and radius r, link length L, the lean the geometry
+    states. Independent of the geometry code: read back from the assembled Exudyn items."""
+    import exudyn as exu
+    from rotor_exudyn.inputs import load_case
+    from rotor_exudyn.multibody.rotor import build_rotor
+
+    case = load_case(params.rotor_case_source)
+    model = build_rotor(case)
+    for blade in model.blades:
+        mbs = model.mbs
+        foot = np.asarray(mbs.GetNodeOutput(blade.base_node, exu.OutputVariableType.Position, exu.ConfigurationType.Reference))
+        root = blade.beam.nodes[0]
+        rotation = np.asarray(mbs.GetNodeOutput(root, exu.OutputVariableType.RotationMatrix, exu.ConfigurationType.Reference)).reshape(3, 3)
+        horn = np.asarray(mbs.GetNodeOutput(root, exu.OutputVariableType.Position, exu.ConfigurationType.Reference)) + rotation @ blade.horn_local_m
+        azimuth = math.atan2(foot[1], foot[0]) - blade.azimuth_offset_rad
+        assert math.remainder(azimuth - params.pitch_link_phase_rad, 2 * math.pi) == pytest.approx(0.0, abs=1e-12)
+        assert math.hypot(foot[0], foot[1]) == pytest.approx(params.pitch_link_radius_m, rel=1e-12)
+        assert np.linalg.norm(horn - foot) == pytest.approx(params.pitch_link.length_m, rel=1e-12)
+        lean = math.asin(math.hypot(*(horn - foot)[:2]) / np.linalg.norm(horn - foot))
+        assert lean == pytest.approx(params.pitch_link.inclination_rad, rel=1e-9)
+    # the horn arm and the stiffness that k_pl h^2 = K gives, seen by the blade and by the swashplate alike
+    assert blade.pitch_link_stiffness_N_per_m == pytest.approx(params.pitch_link_stiffness_N_per_m, rel=1e-12)
+    assert blade.horn_arm_m == pytest.approx(params.pitch_horn_arm_m, rel=1e-12)
+
+
+def _rotor_case_with(tmp_path, **root_keys):
+    """A copy of the bundled rotor case with some [root] keys replaced."""
+    import shutil
+    from rotor_exudyn.inputs import load_case
+
+    source = sp.DEFAULT_PARAMETERS.parent
+    shutil.copy(source / "blade_properties.csv", tmp_path / "blade_properties.csv")
+    lines = (source / "blade.toml").read_text().splitlines()
+    for key, value in root_keys.items():
+        lines = [f"{key} = {value}" if line.split("=")[0].strip() == key else line for line in lines]
+    (tmp_path / "blade.toml").write_text("\n".join(lines) + "\n")
+    return tmp_path / "blade.toml", load_case
+
+
+def test_a_rotor_case_stating_another_pitch_link_than_the_swashplate_file_is_rejected(params, tmp_path):
+    from rotor_exudyn.inputs.swashplate import check_rotor_case
+
+    path, load_case = _rotor_case_with(tmp_path, pitch_link_foot_radius_m=0.40)
+    with pytest.raises(CaseError, match="state the pitch links once") as error:
+        check_rotor_case(params, load_case(path))
+    assert str(params.rotor_case_source) in str(error.value) and "blade.toml" in str(error.value)
+    check_rotor_case(params, load_case(params.rotor_case_source))   # the bundled pair agrees
+
+
+@pytest.mark.parametrize("length_m, problem", [(0.3, "inclined 12.9 deg"), (0.06, "cannot reach")])
+def test_a_pitch_link_too_short_for_its_foot_is_rejected(tmp_path, length_m, problem):
+    """The foot is 0.067 m from the horn in plan view: a 0.3 m link would lean 12.9 deg (the
+    swashplate model takes the link load as vertical, allowed up to 10 deg), a 0.06 m one cannot reach."""
+    from rotor_exudyn.multibody.rotor import build_rotor
+
+    path, load_case = _rotor_case_with(tmp_path, pitch_link_length_m=length_m)
+    with pytest.raises(CaseError, match=problem):
+        build_rotor(load_case(path), blades=1)
+    text = sp.DEFAULT_PARAMETERS.read_text().replace('rotor_case = "blade.toml"', f'rotor_case = "{path}"')
+    (tmp_path / "swashplate.toml").write_text(text)
+    with pytest.raises(CaseError, match=problem):
+        sp.load_parameters(tmp_path / "swashplate.toml")

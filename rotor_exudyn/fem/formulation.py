@@ -43,7 +43,7 @@ from rotor_exudyn.analysis.blade_loads import BladeLoads
 from rotor_exudyn.fem.assembly import assemble_matrix
 from rotor_exudyn.fem.element import strain_arrays
 from rotor_exudyn.fem.integrate import FullSystem, HhtStepper, IntegrationError
-from rotor_exudyn.fem.loads import concentrated_load, sectional_loads
+from rotor_exudyn.fem.loads import concentrated_load, pitch_link_load_N, sectional_loads
 from rotor_exudyn.fem.mesh import FIELD, sweep_offset_m
 from rotor_exudyn.fem.model import FemModel, build_model
 from rotor_exudyn.fem.reduction import ModalModel, modal_model
@@ -531,7 +531,7 @@ class FemFormulation:
             psi_rad=2.0 * np.pi * np.arange(steps) / steps,
             root_flap_rad=q[:, mesh.node_dof(0, "w_slope")], root_lag_rad=-q[:, mesh.node_dof(0, "v_slope")],
             root_pitch_rad=phi_root,
-            pitch_link_N=root.control_stiffness_Nm_per_rad * (phi_root - control_rad) / root.pitch_horn_arm_m,
+            pitch_link_N=pitch_link_load_N(model, q, control_rad),
             station_r_over_R=np.asarray(self.settings.stations_r_over_R, dtype=float),
             flap_moment_Nm=moments.flap_moment_Nm.T, chord_moment_Nm=moments.chord_moment_Nm.T, torsion_Nm=moments.torsion_Nm.T,
         )

@@ -88,7 +88,8 @@ def sectional_loads(model: FemModel, q: np.ndarray, radius_m) -> SectionalLoads:
 
 
 def pitch_link_load_N(model: FemModel, q: np.ndarray, control_rad: float) -> np.ndarray:
-    """Pitch-link load, + tension: P = K_c (phi_root - theta_c) / a (a the signed horn arm).
+    """Pitch-link load, + tension: P = K_c (phi_root - theta_c) / (a cos i) (a the signed horn arm,
+    i the link's lean, ``swashplate.geometry``).
 
     A nose-up root rotation beyond the control lifts a leading-edge horn (a > 0) and stretches the link.
     """
@@ -96,4 +97,4 @@ def pitch_link_load_N(model: FemModel, q: np.ndarray, control_rad: float) -> np.
     if arm == 0.0 or model.root.control_stiffness_Nm_per_rad == 0.0:
         raise ValueError("pitch-link load needs [root] control_stiffness_Nm_per_rad and pitch_horn_arm_m")
     phi_root = np.asarray(q)[..., model.root.pitch_dof]
-    return model.root.control_stiffness_Nm_per_rad * (phi_root - control_rad) / arm
+    return model.root.control_stiffness_Nm_per_rad * (phi_root - control_rad) / (arm * model.root.link_vertical_share)

@@ -28,6 +28,7 @@ import numpy as np
 
 from rotor_exudyn.fem.mesh import BladeMesh
 from rotor_exudyn.inputs import RootHardware
+from rotor_exudyn.swashplate.geometry import pitch_link_geometry
 
 ROOT_TYPES = ("hingeless", "articulated")
 
@@ -46,6 +47,8 @@ class RootConditions:
     spring_dofs, spring_Nm_per_rad : (j,) root springs (w'_root, v'_root, phi_root) and their rates
     damper_dofs, damper_Nms_per_rad : (j,) root dampers on the same DOFs
     pitch_horn_arm_m : signed horn arm a (+ leading edge), 0 when not given
+    link_vertical_share : cos of the pitch link's lean (``swashplate.geometry``): the link's
+        tension is its vertical pull K_c (phi - theta_c) / a divided by this (1 without a link)
     """
 
     kind: str
@@ -58,6 +61,7 @@ class RootConditions:
     damper_dofs: np.ndarray
     damper_Nms_per_rad: np.ndarray
     pitch_horn_arm_m: float
+    link_vertical_share: float = 1.0
 
     def stiffness_matrix(self, dof_count: int) -> np.ndarray:
         """K_root (N, N): the diagonal root springs."""
@@ -106,4 +110,10 @@ def root_conditions(mesh: BladeMesh, kind: str, hardware: RootHardware) -> RootC
         control_stiffness_Nm_per_rad=hardware.control_stiffness_Nm_per_rad,
         spring_dofs=np.array([d for d, _ in springs], dtype=int), spring_Nm_per_rad=np.array([k for _, k in springs]),
         damper_dofs=np.array([d for d, _ in dampers], dtype=int), damper_Nms_per_rad=np.array([c for _, c in dampers]),
-        pitch_horn_arm_m=hardware.pitch_horn_arm_m)
+        pitch_horn_arm_m=hardware.pitch_horn_arm_m, link_vertical_share=_link_vertical_share(mesh, hardware))
+
+
+def _link_vertical_share(mesh: BladeMesh, hardware: RootHardware) -> float:
+    if hardware.pitch_horn_arm_m == 0.0 or hardware.control_stiffness_Nm_per_rad <= 0.0:
+        return 1.0
+    return pitch_link_geometry(hardware, float(mesh.node_x_m[0])).vertical_share

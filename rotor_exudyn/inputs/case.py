@@ -25,6 +25,7 @@ ROOT_KEYS = (
     "lag_damper_Nms_per_rad", "pitch_bearing_spring_Nm_per_rad", "pitch_bearing_damper_Nms_per_rad",
     "control_stiffness_Nm_per_rad", "pitch_horn_arm_m", "pitch_horn_radius_m",
     "pitch_link_damper_Ns_per_m", "lag_damper_hub_point_m", "lag_damper_blade_radius_m",
+    "pitch_link_phase_deg", "pitch_link_foot_radius_m", "pitch_link_length_m",
 )
 TIP_KEYS = ("sweep_start_m", "sweep_deg")
 ROTOR_KEYS = ("name", "blades", "radius_m", "omega_rad_s", "root", "hinge_offset_m",
@@ -107,6 +108,11 @@ class RootHardware:
         Radius of the pitch-link attachment from the rotor centre (0 when absent).
     pitch_link_damper_Ns_per_m : float
         Viscous damping of the pitch link.
+    pitch_link_phase_rad, pitch_link_foot_radius_m : float or None
+        The link's foot on the rotating swashplate: the link of a blade at psi sits at psi + phi,
+        at radius r (both or neither; None: the link is vertical, below the horn).
+    pitch_link_length_m : float
+        Undeformed length of the pitch link (``swashplate.geometry``).
     lag_damper_hub_point_m : tuple[float, float, float] or None
         Hub attachment of the lag damper in the rotating hub frame R of the blade [m].
     lag_damper_blade_radius_m : float or None
@@ -123,6 +129,9 @@ class RootHardware:
     pitch_horn_arm_m: float = 0.0
     pitch_horn_radius_m: float = 0.0
     pitch_link_damper_Ns_per_m: float = 0.0
+    pitch_link_phase_rad: float | None = None
+    pitch_link_foot_radius_m: float | None = None
+    pitch_link_length_m: float = 0.45
     lag_damper_hub_point_m: tuple[float, float, float] | None = None
     lag_damper_blade_radius_m: float | None = None
 
@@ -280,7 +289,8 @@ def _properties_path(reader: TomlTable) -> Path:
 def _parse_root(reader: TomlTable) -> RootHardware:
     reader.reject_unknown_keys(ROOT_KEYS)
     scalars = {key: _non_negative(reader, key) for key in ROOT_KEYS
-               if key not in ("lag_damper_hub_point_m", "lag_damper_blade_radius_m", "pitch_horn_arm_m")}
+               if key not in ("lag_damper_hub_point_m", "lag_damper_blade_radius_m", "pitch_horn_arm_m", "pitch_link_phase_deg",
+                              "pitch_link_foot_radius_m", "pitch_link_length_m")}
     # The horn arm is signed: + ahead of the pitch axis (leading-edge link).
     scalars["pitch_horn_arm_m"] = reader.real("pitch_horn_arm_m", default=0.0)
     hub_point = _point3(reader, "lag_damper_hub_point_m")
@@ -290,7 +300,26 @@ def _parse_root(reader: TomlTable) -> RootHardware:
                           reader.table.get("lag_damper_hub_point_m"))
     if blade_radius is not None and blade_radius <= 0.0:
         raise reader.fail("lag_damper_blade_radius_m", "must be > 0", blade_radius)
-    return RootHardware(**scalars, lag_damper_hub_point_m=hub_point, lag_damper_blade_radius_m=blade_radius)
+    phase, foot = _pitch_link_foot(reader)
+    length = reader.real("pitch_link_length_m", default=0.45)
+    if length <= 0.0:
+        raise reader.fail("pitch_link_length_m", "must be > 0", length)
+    return RootHardware(**scalars, pitch_link_phase_rad=phase, pitch_link_foot_radius_m=foot, pitch_link_length_m=length,
+                        lag_damper_hub_point_m=hub_point, lag_damper_blade_radius_m=blade_radius)
+
+
+def _pitch_link_foot(reader: TomlTable) -> tuple[float | None, float | None]:
+    """(phi [rad], r [m]) of the link's foot on the rotating plate, or (None, None) for a vertical link."""
+    stated = [key in reader.table for key in ("pitch_link_phase_deg", "pitch_link_foot_radius_m")]
+    if stated[0] != stated[1]:
+        raise reader.fail("pitch_link_foot_radius_m", "give both pitch_link_phase_deg and pitch_link_foot_radius_m, or neither",
+                          reader.table.get("pitch_link_foot_radius_m"))
+    if not stated[0]:
+        return None, None
+    radius = reader.real("pitch_link_foot_radius_m")
+    if radius <= 0.0:
+        raise reader.fail("pitch_link_foot_radius_m", "must be > 0", radius)
+    return math.radians(reader.real("pitch_link_phase_deg")), radius
 
 
 def _non_negative(reader: TomlTable, key: str) -> float:

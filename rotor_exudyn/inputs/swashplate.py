@@ -8,32 +8,31 @@ from __future__ import annotations
 import csv
 import math
 import tomllib
-from dataclasses import dataclass
+from dataclasses import astuple, dataclass
 from pathlib import Path
 
 import numpy as np
 
-from rotor_exudyn.conventions import DEG, FT, FT_LBF_PER_DEG
+from rotor_exudyn.conventions import DEG
+from rotor_exudyn.inputs.case import RotorCase, load_case
 from rotor_exudyn.inputs.errors import CaseError, unknown_name_problem
+from rotor_exudyn.swashplate.geometry import PitchLinkGeometry, pitch_link_geometry
 from rotor_exudyn.swashplate.kinematics import disk_rows
 from rotor_exudyn.swashplate.parameters import BLADES, DEFAULT_PARAMETERS, SERVOS, SwashplateParameters
 
 
 _TOML_KEYS = {
-    "geometry": ("forward_servo_azimuth_deg", "lateral_servo_azimuth_deg", "aft_servo_azimuth_deg",
-                 "pitch_link_phase_deg", "servo_radius_m", "pitch_link_radius_m"),
+    "geometry": ("forward_servo_azimuth_deg", "lateral_servo_azimuth_deg", "aft_servo_azimuth_deg", "servo_radius_m"),
     "servos": ("forward_stiffness_N_per_m", "lateral_stiffness_N_per_m", "aft_stiffness_N_per_m",
                "forward_damping_Ns_per_m", "lateral_damping_Ns_per_m", "aft_damping_Ns_per_m"),
-    "pitch_link": ("stiffness_N_per_m", "equivalent_root_spring_ft_lbf_per_deg"),
     "mass": ("mass_kg", "tischenko_coefficient_kg_per_m3", "blades", "mean_chord_m",
              "gyration_ratio", "rotating_mass_fraction"),
-    "rotor": ("omega_rad_s", "radius_ft"),
     "blade_torsion": ("frequency_per_rev", "propeller_inertia_kgm2"),
 }
-_POSITIVE = {"servo_radius_m", "pitch_link_radius_m", "forward_stiffness_N_per_m", "lateral_stiffness_N_per_m",
-             "aft_stiffness_N_per_m", "stiffness_N_per_m", "equivalent_root_spring_ft_lbf_per_deg", "mass_kg",
-             "tischenko_coefficient_kg_per_m3", "blades", "mean_chord_m", "gyration_ratio", "omega_rad_s",
-             "radius_ft", "frequency_per_rev"}
+_POSITIVE = {"servo_radius_m", "forward_stiffness_N_per_m", "lateral_stiffness_N_per_m", "aft_stiffness_N_per_m",
+             "mass_kg", "tischenko_coefficient_kg_per_m3", "blades", "mean_chord_m", "gyration_ratio", "frequency_per_rev"}
+# Keys that are not numbers, per table.
+_TEXT_KEYS = {"geometry": ("rotor_case",)}
 
 
 def load_parameters(path: str | Path = DEFAULT_PARAMETERS) -> SwashplateParameters:
@@ -54,7 +53,7 @@ def load_parameters(path: str | Path = DEFAULT_PARAMETERS) -> SwashplateParamete
     except tomllib.TOMLDecodeError as error:
         raise CaseError(source, "", f"TOML syntax error: {error}") from error
     values = {table: _read_table(source, document, table, keys) for table, keys in _TOML_KEYS.items()}
-    geometry, servos, mass, rotor, torsion = (values[name] for name in ("geometry", "servos", "mass", "rotor", "blade_torsion"))
+    geometry, servos, mass, torsion = (values[name] for name in ("geometry", "servos", "mass", "blade_torsion"))
     azimuths = tuple(geometry[f"{name}_servo_azimuth_deg"] * DEG for name in SERVOS)
     if abs(np.linalg.det(disk_rows(np.array(azimuths), 1.0))) < 1e-6:
         raise CaseError(source, "geometry", "the three servo azimuths must be distinct (the plate is unsupported)", azimuths)
@@ -62,28 +61,45 @@ def load_parameters(path: str | Path = DEFAULT_PARAMETERS) -> SwashplateParamete
         raise CaseError(source, "mass.rotating_mass_fraction", "must lie in [0, 1]", mass["rotating_mass_fraction"])
     if mass["blades"] != BLADES:
         raise CaseError(source, "mass.blades", f"the swashplate model is written for {BLADES} blades", mass["blades"])
-    link = values["pitch_link"]
-    root_spring = link["equivalent_root_spring_ft_lbf_per_deg"] * FT_LBF_PER_DEG
+    rotor_case, link = _pitch_links(source, document["geometry"])
     return SwashplateParameters(
         source=source,
         servo_azimuth_rad=azimuths,
         servo_stiffness_N_per_m=tuple(servos[f"{name}_stiffness_N_per_m"] for name in SERVOS),
         servo_damping_Ns_per_m=tuple(servos[f"{name}_damping_Ns_per_m"] for name in SERVOS),
         servo_radius_m=geometry["servo_radius_m"],
-        pitch_link_radius_m=geometry["pitch_link_radius_m"],
-        pitch_link_phase_rad=geometry["pitch_link_phase_deg"] * DEG,
-        pitch_link_stiffness_N_per_m=link["stiffness_N_per_m"],
-        pitch_horn_arm_m=math.sqrt(root_spring / link["stiffness_N_per_m"]),
+        pitch_link_radius_m=link.foot_radius_m,
+        pitch_link_phase_rad=link.phase_rad,
+        pitch_link_stiffness_N_per_m=rotor_case.root.control_stiffness_Nm_per_rad / link.horn_arm_m**2,
+        pitch_horn_arm_m=link.horn_arm_m,
         mass_kg=mass["mass_kg"],
         gyration_ratio=mass["gyration_ratio"],
         rotating_mass_fraction=mass["rotating_mass_fraction"],
         tischenko_coefficient_kg_per_m3=mass["tischenko_coefficient_kg_per_m3"],
         mean_chord_m=mass["mean_chord_m"],
-        omega_rad_s=rotor["omega_rad_s"],
-        rotor_radius_m=rotor["radius_ft"] * FT,
+        omega_rad_s=rotor_case.rotor.omega_rad_s,
+        rotor_radius_m=rotor_case.rotor.radius_m,
         torsion_frequency_per_rev=torsion["frequency_per_rev"],
         propeller_inertia_kgm2=torsion["propeller_inertia_kgm2"],
+        rotor_case_source=rotor_case.source,
+        pitch_link=link,
     )
+
+
+def _pitch_links(source: Path, geometry: dict) -> tuple[RotorCase, PitchLinkGeometry]:
+    """The rotor case named by ``geometry.rotor_case`` (relative to ``source``) and its pitch link."""
+    name = geometry["rotor_case"]
+    if not isinstance(name, str) or not name.strip():
+        raise CaseError(source, "geometry.rotor_case", "must be the path of the rotor case (TOML) that states the pitch links", name)
+    rotor_case = load_case(source.parent / name)
+    root = rotor_case.root
+    if rotor_case.rotor.root == "hingeless" or root.pitch_horn_arm_m == 0.0 or root.control_stiffness_Nm_per_rad <= 0.0:
+        raise CaseError(source, "geometry.rotor_case", f"{rotor_case.source} has no pitch link (pitch_horn_arm_m and "
+                        "control_stiffness_Nm_per_rad of an articulated root)", name)
+    if rotor_case.rotor.blades != BLADES:
+        raise CaseError(source, "geometry.rotor_case", f"the swashplate model is written for {BLADES} blades, "
+                        f"{rotor_case.source} has {rotor_case.rotor.blades}", name)
+    return rotor_case, pitch_link_geometry(root, rotor_case.rotor.hinge_offset_m, rotor_case.source)
 
 
 def _read_table(source: Path, document: dict, table: str, keys: tuple[str, ...]) -> dict[str, float]:
@@ -91,9 +107,13 @@ def _read_table(source: Path, document: dict, table: str, keys: tuple[str, ...])
         raise CaseError(source, f"[{table}]", "missing required table")
     entries = document[table]
     for key in entries:
-        if key not in keys:
-            raise CaseError(source, f"{table}.{key}", unknown_name_problem(f"key in [{table}]", key, keys), key)
+        allowed = keys + _TEXT_KEYS.get(table, ())
+        if key not in allowed:
+            raise CaseError(source, f"{table}.{key}", unknown_name_problem(f"key in [{table}]", key, allowed), key)
     values = {}
+    for key in _TEXT_KEYS.get(table, ()):
+        if key not in entries:
+            raise CaseError(source, f"{table}.{key}", "missing required key")
     for key in keys:
         if key not in entries:
             raise CaseError(source, f"{table}.{key}", "missing required key")
@@ -196,3 +216,22 @@ def _check_azimuths(source: Path, lines: list[int], psi_deg: np.ndarray) -> None
             raise CaseError(source, f"line {lines[index]} (data row {index + 1}), column 'psi_deg'",
                             f"psi must rise uniformly by 360/{psi_deg.size} = {step:g} deg over one revolution "
                             "(from 0, below 360)", psi_deg[index])
+
+
+def check_rotor_case(params: SwashplateParameters, rotor_case: RotorCase) -> None:
+    """A run that loads a rotor case and a swashplate file together must see one pitch link.
+
+    Raises
+    ------
+    CaseError
+        When ``rotor_case`` and the rotor case named by the swashplate file differ in the link's
+        geometry, the control stiffness or the rotor speed (both files named).
+    """
+    link = pitch_link_geometry(rotor_case.root, rotor_case.rotor.hinge_offset_m, rotor_case.source)
+    stiffness = rotor_case.root.control_stiffness_Nm_per_rad / link.horn_arm_m**2
+    for name, ours, theirs in (("pitch link", astuple(link), astuple(params.pitch_link)),
+                               ("pitch-link stiffness [N/m]", (stiffness,), (params.pitch_link_stiffness_N_per_m,)),
+                               ("rotor speed [rad/s]", (rotor_case.rotor.omega_rad_s,), (params.omega_rad_s,))):
+        if not np.allclose(ours, theirs, rtol=1e-9, atol=0.0):
+            raise CaseError(rotor_case.source, "root", f"its {name} {ours} differs from {theirs} of {params.rotor_case_source}, "
+                            f"the rotor case of the swashplate file {params.source}: state the pitch links once")

@@ -22,7 +22,10 @@ from rotor_exudyn.analysis.blade_loads import BladeLoads
 from rotor_exudyn.flight.solution import FlightSettings, FormulationFailure
 from rotor_exudyn.flight.trim import TrimTarget, pitch_link_first_guess, pitch_link_trim_jacobian
 from rotor_exudyn.multibody.blade import blade_geometry
-from rotor_exudyn.multibody.loads import BladeInputs, make_pre_step, nodal_load_map
+from rotor_exudyn.swashplate.dynamics import servo_loads_from_motion
+from rotor_exudyn.swashplate.seven_dof import build_coupled_model, servo_pitch_jacobian
+from rotor_exudyn.analysis.servo_loads import ServoLoads
+from rotor_exudyn.multibody.loads import BladeInputs, ServoControl, make_pre_step, nodal_load_map
 from rotor_exudyn.multibody.outputs import interpolation_matrix, root_angles, station_moments
 from rotor_exudyn.multibody.rotor import RotorModel, precone_rotation, stiffness_damping_factor
 
@@ -62,24 +65,38 @@ class MultibodyFormulation:
             make_pre_step(model, inputs, load_maps, self._observe, settings.ramp_revolutions * self.period_s)
         )
         self._simulation = _simulation_settings(settings, solver, self.period_s, self.step_s)
+        if model.swashplate is not None and model.swashplate.coupling.mass_kg == 0.0:
+            # A massless plate has no accelerations to start from (its mass matrix is zero).
+            self._simulation.timeIntegration.generalizedAlpha.computeInitialAccelerations = False
         self._solver = exu.MainSolverImplicitSecondOrder()
         self._initialised = False
         self._revolution = 0
+        plate = model.swashplate
+        if plate is not None and not isinstance(inputs.control, ServoControl):
+            raise ValueError("a rotor on a swashplate is controlled by its servo extensions (ServoControl)")
+        self._servo_jacobian = None if plate is None else servo_pitch_jacobian(
+            build_coupled_model(plate.coupling.params, plate.coupling.mass_kg, plate.coupling.rotation_terms))
+        self.last_servo_loads: ServoLoads | None = None
         self._settling: float | None = None   # build_rotor leaves the nominal damping in place
 
     # --- the Formulation protocol ----------------------------------------------------------
 
     def initial_controls(self, target: TrimTarget) -> np.ndarray:
+        if self._servo_jacobian is not None:
+            # The 7-DOF model's servo extensions for the target root pitch without airloads.
+            return np.linalg.solve(self._servo_jacobian, target.as_array())
         if self.model.blades[0].base_constraint is None:
             return np.zeros(3)
         return pitch_link_first_guess(target, self.model.blades[0].horn_arm_m)
 
     def trim_jacobian(self, loads: BladeLoads) -> np.ndarray:
+        if self._servo_jacobian is not None:
+            return self._servo_jacobian
         return pitch_link_trim_jacobian(loads.psi_rad, loads.root_pitch_rad, self.model.blades[0].horn_arm_m)
 
     def advance_revolution(self, controls, settling_ratio, on_azimuth=None) -> tuple[BladeLoads, ...]:
         mbs = self.model.mbs
-        self.inputs.control.harmonics_m[:] = controls
+        self.inputs.control.set(controls)
         if settling_ratio != self._settling:
             _set_damping(self.model, settling_ratio)
             self._settling = settling_ratio
@@ -107,6 +124,8 @@ class MultibodyFormulation:
                 f"(revolution {k + 1}){error}"
             )
         self._revolution = k + 1
+        if self.model.swashplate is not None:
+            self.last_servo_loads = self._reader.servo_loads(mbs, k * self.period_s, self.step_s, controls)
         return self._reader.revolution(mbs, k * self.period_s, self.step_s)
 
     @property
@@ -192,6 +211,24 @@ class _RevolutionReader:
     def revolution(self, mbs, t_start, h) -> tuple[BladeLoads, ...]:
         return tuple(self._blade(mbs, blade, t_start, h) for blade in self.model.blades)
 
+    def servo_loads(self, mbs, t_start, h, extensions_m) -> ServoLoads:
+        """The servo loads of the revolution, ordered by blade 1's azimuth from 0."""
+        plate = self.model.swashplate
+        q = self._rows(mbs, plate.coordinates_sensor, t_start, h)
+        q_dot = self._rows(mbs, plate.velocities_sensor, t_start, h)
+        order, psi = self._azimuth_order(q[:, 0], 0.0)
+        loads = servo_loads_from_motion(plate.dynamics, q[:, 1:4], q_dot[:, 1:4], extensions_m)
+        return ServoLoads(psi_rad=psi, loads_N=loads[order])
+
+    def _azimuth_order(self, t, azimuth_offset_rad):
+        """(order, psi): the samples sorted by the blade's azimuth from 0 on the integer step grid
+        (the floating-point mod(psi, 2 pi) of psi = 2 pi k may come out as 2 pi - eps, which would
+        shift the whole revolution by one sample, 1 deg of phase)."""
+        omega = self.model.case.rotor.omega_rad_s
+        step = np.rint((omega * t + azimuth_offset_rad) / (2.0 * np.pi) * self.steps).astype(int) % self.steps
+        order = np.argsort(step, kind="stable")
+        return order, 2.0 * np.pi * step[order] / self.steps
+
     def _rows(self, mbs, sensor, t_start, h):
         """The samples t_start + h, ..., t_start + T: the states the revolution's steps computed,
         all under the controls and damping of that revolution (each once: the solver writes the
@@ -221,13 +258,9 @@ class _RevolutionReader:
         torques = np.array([self._rows(mbs, s, t_start, h)[:, 1:4] + self._rows(mbs, d, t_start, h)[:, 1:4]
                             for s, d in zip(blade.element_moment_sensors, blade.damper_moment_sensors)])
         flap_m, chord_m, torsion_m = station_moments(torques, self.to_stations)
-        # Order the samples by the blade's azimuth, starting at 0, on the integer step grid: the
-        # floating-point mod(psi, 2 pi) of psi = 2 pi k may come out as 2 pi - eps, which would
-        # shift the whole revolution by one sample (1 deg of phase).
-        step = np.rint((omega * t + blade.azimuth_offset_rad) / (2.0 * np.pi) * self.steps).astype(int) % self.steps
-        order = np.argsort(step, kind="stable")
+        order, psi_sorted = self._azimuth_order(t, blade.azimuth_offset_rad)
         return BladeLoads(
-            psi_rad=2.0 * np.pi * step[order] / self.steps,
+            psi_rad=psi_sorted,
             root_flap_rad=flap[order], root_lag_rad=lag[order], root_pitch_rad=pitch[order],
             pitch_link_N=link[order], station_r_over_R=self.station_r_m / self.model.case.rotor.radius_m,
             flap_moment_Nm=flap_m[:, order], chord_moment_Nm=chord_m[:, order], torsion_Nm=torsion_m[:, order],

@@ -24,6 +24,7 @@ from typing import Callable
 import numpy as np
 
 from rotor_exudyn.flight.section_loads import SectionAirloads, ramp_factor
+from rotor_exudyn.multibody.swashplate import update_swashplate
 
 GAUSS_POINTS = 3
 
@@ -41,12 +42,27 @@ class PitchLinkControl:
         z0, z1c, z1s = self.harmonics_m
         return float(z0 + z1c * np.cos(psi_rad) + z1s * np.sin(psi_rad))
 
+    def set(self, values) -> None:
+        self.harmonics_m[:] = values
+
+
+@dataclass
+class ServoControl:
+    """The three commanded servo extensions (y_f, y_l, y_a), + up [m], of a rotor on a swashplate
+    (mutable: trimmed)."""
+
+    extensions_m: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+    def set(self, values) -> None:
+        self.extensions_m[:] = values
+
 
 @dataclass(frozen=True)
 class BladeInputs:
-    """What drives the blades: pitch-link controls, damper force F(psi) [N], airloads (or None)."""
+    """What drives the blades: the controls (pitch-link base heights, or the servo extensions of a
+    rotor on a swashplate), damper force F(psi) [N], airloads (or None)."""
 
-    control: PitchLinkControl
+    control: PitchLinkControl | ServoControl
     damper_force_N: Callable[[float], float] | None = None   # lag-damper force, tension + [N], vs blade azimuth
     airloads: SectionAirloads | None = None
 
@@ -104,6 +120,8 @@ def make_pre_step(model, inputs: BladeInputs, load_maps, observer=None, ramp_s: 
         if observer is not None and observer(mbs_, t) is False:
             return False
         factor = ramp_factor(t, ramp_s)
+        if model.swashplate is not None:
+            update_swashplate(mbs, model.swashplate, t, omega, factor * inputs.control.extensions_m)
         for blade, load_map, evaluate_airloads in zip(blades, load_maps, evaluators):
             psi = omega * t + blade.azimuth_offset_rad
             if blade.base_constraint is not None:

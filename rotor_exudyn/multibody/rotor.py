@@ -5,7 +5,7 @@ Sketch of one blade (rotating hub frame R; x outboard, y towards the leading edg
                  pitch horn (rigid, on the blade root node)
                   o  <- horn point, a ahead of the pitch axis, at r_h
                   |
-                  |  pitch link: spring-damper k_pl = K_control / a^2
+                  |  pitch link: spring-damper k_pl = K_control / (a cos i)^2, leaning i
                   |
                   x  <- pitch-link base: rotates with the hub, vertical displacement prescribed
                      (z_b(psi) = z_0 + z_1c cos psi + z_1s sin psi, trimmed to the root pitch)
@@ -40,9 +40,10 @@ from rotor_exudyn.inputs import RotorCase
 from rotor_exudyn.inputs.damping import DampingSpec
 from rotor_exudyn.multibody.beam import BeamHandles, add_beam, rigid_rotation_velocities
 from rotor_exudyn.multibody.blade import DEFAULT_SWEPT_ELEMENTS, blade_geometry, rotation_about_z
+from rotor_exudyn.multibody.swashplate import SwashplateCoupling, SwashplateHandles, add_swashplate
+from rotor_exudyn.swashplate.geometry import pitch_link_geometry
 
 # Estimated geometry the sources do not give (docs/multibody_model.md).
-DEFAULT_PITCH_LINK_LENGTH_M = 0.45   # UH-60A pitch links are roughly half a metre long
 HORN_BODY_MASS_KG = 1e-3             # the horn's mass is part of the blade-root table; this body only carries a marker
 HUB_MASS_KG, HUB_INERTIA_KGM2 = 100.0, (20.0, 20.0, 40.0)  # the hub motion is fully prescribed
 
@@ -54,7 +55,6 @@ class MultibodyOptions:
     Fields
     ------
     swept_elements : elements along the swept tip (of the case's total)
-    pitch_link_length_m : undeformed pitch-link length; the link is vertical, base below the horn
     damping : the damping the model adds (``inputs.damping.DampingSpec``, from the flight case):
         flap and lag ratios of the rigid hinge modes; stiffness-proportional structural damping
         of the beam, as the ratio it gives at ``structural_frequency_per_rev`` (zeta = beta omega
@@ -64,7 +64,6 @@ class MultibodyOptions:
     """
 
     swept_elements: int = DEFAULT_SWEPT_ELEMENTS
-    pitch_link_length_m: float = DEFAULT_PITCH_LINK_LENGTH_M
     damping: DampingSpec = DampingSpec()
 
 
@@ -111,6 +110,7 @@ class RotorModel:
     flap_inertia_kgm2: float         # I_beta about the flap hinge, for damping ratios
     lag_inertia_kgm2: float
     hinge_modes: RigidHingeModes     # rigid flap and lag modes about the hinge
+    swashplate: SwashplateHandles | None = None   # the plate carrying the pitch links, if any
 
     def span_damping(self, blade: BladeHandles, lag_extra_ratio: float = 0.0) -> list[tuple[np.ndarray, np.ndarray]]:
         """(stiffness, damping) 6x6 of each span damper of ``blade``: the case's flap and lag
@@ -122,8 +122,13 @@ class RotorModel:
         return [span_damper_matrices(c_flap, c_lag, omega) for c_flap, c_lag in zip(flap, lag)]
 
 
-def build_rotor(case: RotorCase, options: MultibodyOptions = MultibodyOptions(), blades: int | None = None) -> RotorModel:
-    """Build and assemble the rotor of ``case`` (``blades`` overrides the case's blade count)."""
+def build_rotor(case: RotorCase, options: MultibodyOptions = MultibodyOptions(), blades: int | None = None,
+                swashplate: SwashplateCoupling | None = None) -> RotorModel:
+    """Build and assemble the rotor of ``case`` (``blades`` overrides the case's blade count).
+
+    With ``swashplate`` the pitch-link bases ride on the swashplate-servo subsystem
+    (``multibody.swashplate``) instead of following prescribed heights.
+    """
     mbs = exu.SystemContainer().AddSystem()
     omega = case.rotor.omega_rad_s
     hub_node, hub_body = _add_hub(mbs, omega)
@@ -132,10 +137,17 @@ def build_rotor(case: RotorCase, options: MultibodyOptions = MultibodyOptions(),
     modes = _hinge_modes(case, geometry)
     i_flap = i_lag = modes.inertia_kgm2
     handles = tuple(
-        _add_blade(mbs, case, options, hub_body, geometry, 2.0 * np.pi * k / count, modes) for k in range(count)
+        _add_blade(mbs, case, options, hub_body, geometry, 2.0 * np.pi * k / count, modes, swashplate is not None)
+        for k in range(count)
     )
+    plate = None
+    if swashplate is not None:
+        if any(blade.base_node is None for blade in handles):
+            raise ValueError(f"{case.source}: a swashplate needs pitch links (an articulated root with pitch_horn_arm_m "
+                             "and control_stiffness_Nm_per_rad)")
+        plate = add_swashplate(mbs, swashplate, [b.base_node for b in handles], [b.azimuth_offset_rad for b in handles])
     mbs.Assemble()
-    return RotorModel(mbs, case, options, hub_node, handles, i_flap, i_lag, modes)
+    return RotorModel(mbs, case, options, hub_node, handles, i_flap, i_lag, modes, plate)
 
 
 def _add_hub(mbs, omega: float) -> tuple[int, int]:
@@ -162,7 +174,7 @@ def _hinge_modes(case: RotorCase, geometry) -> RigidHingeModes:
                              case.root.flap_spring_Nm_per_rad, case.root.lag_spring_Nm_per_rad)
 
 
-def _add_blade(mbs, case, options, hub_body, geometry_B, psi_k, modes: RigidHingeModes) -> BladeHandles:
+def _add_blade(mbs, case, options, hub_body, geometry_B, psi_k, modes: RigidHingeModes, on_plate: bool) -> BladeHandles:
     omega = case.rotor.omega_rad_s
     to_R = rotation_about_z(psi_k) @ precone_rotation(case.rotor.precone_rad)
     geometry = _transform(geometry_B, to_R)
@@ -171,7 +183,7 @@ def _add_blade(mbs, case, options, hub_body, geometry_B, psi_k, modes: RigidHing
     root_node = beam.nodes[0]
     root_frame_R = geometry.node_rotations[0]
     root_joint, bearing = _add_root(mbs, case, hub_body, beam, root_frame_R)
-    pitch_link, base_node, base_constraint, arm, k_pl, horn_local = _add_pitch_link(mbs, case, options, hub_body, root_node, to_R, geometry_B)
+    pitch_link, base_node, base_constraint, arm, k_pl, horn_local = _add_pitch_link(mbs, case, hub_body, root_node, to_R, geometry_B, on_plate)
     lag_damper = _add_lag_damper(mbs, case, hub_body, beam, to_R)
     node_forces, node_torques = _add_node_loads(mbs, beam)
     moment_sensors = tuple(_element_sensor(mbs, e, exu.OutputVariableType.TorqueLocal) for e in beam.elements)
@@ -336,17 +348,17 @@ def span_damper_matrices(c_flap: float, c_lag: float, omega: float) -> tuple[np.
     return stiffness, damping
 
 
-def _add_pitch_link(mbs, case, options, hub_body, root_node, to_R, geometry_B):
-    """Horn point on the blade root, vertical pitch link to a base point displaced along hub z."""
+def _add_pitch_link(mbs, case, hub_body, root_node, to_R, geometry_B, on_plate: bool):
+    """Horn point on the blade root, pitch link to its foot (``swashplate.geometry``), displaced along hub z:
+    by a prescribed height, or (``on_plate``) by the swashplate, which then adds the height constraint."""
     root = case.root
     if case.rotor.root == "hingeless" or root.pitch_horn_arm_m == 0.0 or root.control_stiffness_Nm_per_rad <= 0.0:
         return None, None, None, 0.0, 0.0, None
     arm = root.pitch_horn_arm_m
-    k_pl = root.control_stiffness_Nm_per_rad / arm**2
     # Without a horn radius the horn sits at the hinge radius (the pitch bearing), not at r = 0.
-    horn_radius = root.pitch_horn_radius_m if root.pitch_horn_radius_m > 0.0 else case.rotor.hinge_offset_m
-    horn_B = np.array([horn_radius, arm, 0.0])
-    horn = to_R @ horn_B
+    link_geometry = pitch_link_geometry(root, case.rotor.hinge_offset_m, case.source)
+    k_pl = link_geometry.link_stiffness_N_per_m(root.control_stiffness_Nm_per_rad)
+    horn = to_R @ link_geometry.horn_point_m
     root_position = to_R @ geometry_B.node_positions_m[0]
     root_rotation = to_R @ geometry_B.node_rotations[0]
     horn_body = mbs.AddObject(
@@ -354,32 +366,41 @@ def _add_pitch_link(mbs, case, options, hub_body, root_node, to_R, geometry_B):
     )
     horn_local = root_rotation.T @ (horn - root_position)
     horn_marker = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=horn_body, localPosition=list(horn_local)))
-    base = horn - np.array([0.0, 0.0, options.pitch_link_length_m])
+    foot = link_geometry.foot_point_m
+    # The foot's plan position turns with the blade's azimuth; its height is along hub z.
+    base = to_R @ np.array([foot[0], foot[1], 0.0]) + np.array([0.0, 0.0, foot[2]])
     base_node = mbs.AddNode(
         eii.NodeRigidBodyEP(
             referenceCoordinates=list(base) + list(RotationMatrix2EulerParameters(np.eye(3))),
             initialVelocities=rigid_rotation_velocities(base, np.eye(3), case.rotor.omega_rad_s),
         )
     )
-    base_body = mbs.AddObject(eii.ObjectRigidBody(nodeNumber=base_node, mass=1.0, inertia=[1e-2] * 3 + [0.0] * 3))
+    # On the plate the base's mass would load the plate: a negligible one keeps the body regular.
+    base_mass = HORN_BODY_MASS_KG if on_plate else 1.0
+    base_body = mbs.AddObject(eii.ObjectRigidBody(nodeNumber=base_node, mass=base_mass, inertia=[1e-2 * base_mass] * 3 + [0.0] * 3))
     hub_point = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=hub_body, localPosition=list(base)))
     base_rigid = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=base_body))
     # The base follows the hub in everything but its height (hub z = global z; the hub does not translate).
     mbs.AddObject(eii.ObjectJointGeneric(markerNumbers=[hub_point, base_rigid], constrainedAxes=[1, 1, 0, 1, 1, 1]))
-    ground_node = mbs.AddNode(eii.NodePointGround())
-    fixed = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
-    height = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=base_node, coordinate=2))
-    constraint = mbs.AddObject(eii.ObjectConnectorCoordinate(markerNumbers=[fixed, height], offset=0.0))
+    constraint = None if on_plate else _prescribed_height(mbs, base_node)
     base_marker = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=base_body))
     link = mbs.AddObject(
         eii.ObjectConnectorSpringDamper(
             markerNumbers=[base_marker, horn_marker],
             stiffness=k_pl,
             damping=root.pitch_link_damper_Ns_per_m,
-            referenceLength=options.pitch_link_length_m,
+            referenceLength=link_geometry.length_m,
         )
     )
     return link, base_node, constraint, arm, k_pl, horn_local
+
+
+def _prescribed_height(mbs, base_node) -> int:
+    """The constraint whose offset the controls set every step: the base's height above its reference."""
+    ground_node = mbs.AddNode(eii.NodePointGround())
+    fixed = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
+    height = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=base_node, coordinate=2))
+    return mbs.AddObject(eii.ObjectConnectorCoordinate(markerNumbers=[fixed, height], offset=0.0))
 
 
 def _add_lag_damper(mbs, case, hub_body, beam, to_R):

@@ -39,13 +39,13 @@ from rotor_exudyn.swashplate.static import (
     STATIC_CASES, StaticLoadCase, StaticResponse, root_compliance, servo_stiffness_matrix, static_response,
 )
 from rotor_exudyn.swashplate.dynamics import (
-    RotationTerms, ServoLoadSolution, SwashplateDynamics, build_dynamics, gyroscopic_matrix, natural_frequencies_per_rev, pitch_link_support_stiffness, solve_servo_loads,
+    RotationTerms, ServoLoadSolution, SwashplateDynamics, build_dynamics, gyroscopic_matrix, natural_frequencies_per_rev, pitch_link_support_stiffness, servo_loads_from_motion, solve_servo_loads,
 )
 from rotor_exudyn.swashplate.identification import (
     PAPER_FREQUENCIES_PER_REV, GyrationFit, identify_gyration_ratio,
 )
 from rotor_exudyn.swashplate.seven_dof import (
-    CoupledModel, CoupledSolution, RootMoment, TrimResult, build_coupled_model, solve_coupled_periodic, trim_servo_extensions,
+    CoupledModel, CoupledSolution, RootMoment, TrimResult, build_coupled_model, servo_pitch_jacobian, solve_coupled_periodic, trim_servo_extensions,
 )
 from rotor_exudyn.inputs.swashplate import PitchLinkLoadTable, load_parameters, load_pitch_link_loads  # noqa: E402 (after the modules it reads into)
 from rotor_exudyn.analysis.harmonics import fourier_differentiation_matrix, periodic_interpolant  # noqa: E402
@@ -90,6 +90,8 @@ __all__ = [
     "servo_rows",
     "servo_stiffness_matrix",
     "solve_coupled_periodic",
+    "servo_loads_from_motion",
+    "servo_pitch_jacobian",
     "solve_servo_loads",
     "static_response",
     "tischenko_mass_kg",

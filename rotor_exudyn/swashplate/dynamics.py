@@ -177,6 +177,12 @@ def solve_servo_loads(dynamics: SwashplateDynamics, params: SwashplateParameters
     response = np.linalg.solve(impedance, spectrum[..., None])[..., 0]
     q, q_dot, q_ddot = (np.fft.irfft(factor[:, None] * response, n, axis=0)
                         for factor in (np.ones_like(rate), rate, -omega_n**2 + 0j))
-    servo = (q @ dynamics.servo_rows.T - y) * dynamics.servo_stiffness_N_per_m \
-        + (q_dot @ dynamics.servo_rows.T) * dynamics.servo_damping_Ns_per_m
-    return ServoLoadSolution(dynamics.mass_kg, psi, loads, q, q_dot, q_ddot, servo)
+    return ServoLoadSolution(dynamics.mass_kg, psi, loads, q, q_dot, q_ddot, servo_loads_from_motion(dynamics, q, q_dot, y))
+
+
+def servo_loads_from_motion(dynamics: SwashplateDynamics, q, q_dot, servo_extension_m) -> np.ndarray:
+    """(R_f, R_l, R_a), + tension, (n, 3) [N], from the plate motion: R_s = k_s (g_s . q - y_s) + c_s g_s . q'."""
+    rows = dynamics.servo_rows
+    y = np.asarray(servo_extension_m, dtype=float)
+    return (np.asarray(q) @ rows.T - y) * dynamics.servo_stiffness_N_per_m \
+        + (np.asarray(q_dot) @ rows.T) * dynamics.servo_damping_Ns_per_m

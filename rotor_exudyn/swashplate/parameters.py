@@ -8,6 +8,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+from rotor_exudyn.swashplate.geometry import PitchLinkGeometry
+
 BLADES = 4
 SERVOS = ("forward", "lateral", "aft")
 DEFAULT_PARAMETERS = Path(__file__).resolve().parents[2] / "data" / "uh60a" / "swashplate.toml"
@@ -32,6 +34,8 @@ class SwashplateParameters:
     torsion_frequency_per_rev : rigid-blade torsion frequency on the root spring [per rev]
     propeller_inertia_kgm2 : blade chordwise mass moment setting the propeller moment
         -Omega^2 I_p theta [kg m^2]
+    rotor_case_source : the rotor case that states the pitch links (r, phi, h, k_pl, Omega, R
+        come from it); pitch_link : its link geometry (``swashplate.geometry``)
     """
 
     source: Path
@@ -52,6 +56,8 @@ class SwashplateParameters:
     rotor_radius_m: float
     torsion_frequency_per_rev: float
     propeller_inertia_kgm2: float
+    rotor_case_source: Path | None = None
+    pitch_link: PitchLinkGeometry | None = None
 
     @property
     def root_spring_Nm_per_rad(self) -> float:

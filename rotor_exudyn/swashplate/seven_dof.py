@@ -129,6 +129,10 @@ class _Superposition:
     aero: np.ndarray        # (n, 7)
     per_servo: np.ndarray   # (3, n, 7)
 
+    def servo_jacobian(self) -> np.ndarray:
+        """d(blade 1's theta_0, theta_1c, theta_1s) / dy (3, 3)."""
+        return np.column_stack([_controls(self.per_servo[s][:, 3], self.psi) for s in range(3)])
+
     def with_servos(self, y: np.ndarray) -> CoupledSolution:
         state = self.aero + np.tensordot(y, self.per_servo, axes=1)
         sw = self.model.swashplate
@@ -176,8 +180,13 @@ def trim_servo_extensions(model: CoupledModel, target_controls_rad, aero_moment:
     """
     superposition = _coupled_responses(model, aero_moment, n_points)
     base = _controls(superposition.aero[:, 3], superposition.psi)   # blade 1
-    jacobian = np.column_stack([_controls(superposition.per_servo[s][:, 3], superposition.psi) for s in range(3)])
     target = np.asarray(target_controls_rad, dtype=float)
-    y = np.linalg.solve(jacobian, target - base)
+    y = np.linalg.solve(superposition.servo_jacobian(), target - base)
     solution = superposition.with_servos(y)
     return TrimResult(target, solution.root_pitch_controls_rad(), y, solution)
+
+
+def servo_pitch_jacobian(model: CoupledModel, n_points: int = 91) -> np.ndarray:
+    """d(theta_0, theta_1c, theta_1s of blade 1) / d(y_f, y_l, y_a), (3, 3) [rad/m]: the model is
+    linear, so this is the trim Jacobian of any rotor on this swashplate to the 7-DOF model's accuracy."""
+    return _coupled_responses(model, lambda psi: np.zeros_like(psi), n_points).servo_jacobian()
