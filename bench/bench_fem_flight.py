@@ -37,7 +37,12 @@ def formulation(name: str) -> tuple[FemFormulation, TrimTarget]:
 def seconds_per_revolution(name: str, revolutions: int = 7) -> tuple[float, float, float, float]:
     """(median, min, max) wall time of one revolution [s], and the Newton corrections per step."""
     model, target = formulation(name)
-    controls = model.initial_controls(target)
+    return time_revolutions(model, model.initial_controls(target), revolutions)
+
+
+def time_revolutions(model, controls, revolutions: int) -> tuple[float, float, float, float]:
+    """Two untimed revolutions, then ``revolutions`` timed ones under the settling damping:
+    (median, min, max) [s] and the Newton iterations per step."""
     for _ in range(2):
         model.advance_revolution(controls, 0.9)
     times = []

@@ -290,6 +290,38 @@ def plot_pitch_link(loads, title: str, axes=None) -> Figure:
     return fig
 
 
+def plot_servo_loads(servo, title: str, axes=None) -> Figure:
+    """Servo-load waveforms (steady removed; steady values in the title) and their 1-12/rev
+    amplitudes, the four-bladed rotor's 4, 8 and 12/rev marked (paper Fig. 23). ``servo``: a
+    ``ServoLoads``; ``axes``: two axes."""
+    from rotor_exudyn.analysis.servo_loads import SERVOS
+
+    fig, (wave_ax, bar_ax) = figure_and_panels(axes, 2, (10, 3.9))
+    psi = np.degrees(servo.psi_rad)
+    harmonics = servo.harmonics()
+    width = 0.27
+    for s, name in enumerate(SERVOS):
+        load = servo.loads_N[:, s]
+        wave_ax.plot(psi, load - load.mean(), label=f"{name} (steady {load.mean():.0f} N)")
+        h = harmonics[name]
+        bar_ax.bar(h.orders[1:] + (s - 1) * width, h.amplitude[1:], width, label=name)
+    for n in (4, 8, 12):
+        bar_ax.axvspan(n - 0.5, n + 0.5, color="0.9", zorder=0)
+    wave_ax.set_xlabel("azimuth of blade 1 psi [deg]")
+    wave_ax.set_ylabel("servo load, steady removed [N]")
+    wave_ax.set_xticks(range(0, 361, 90))
+    wave_ax.grid(alpha=0.3)
+    wave_ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(0.0, -0.18), ncol=3, frameon=False)
+    bar_ax.set_title(f"{PHASE_CONVENTION}; 4, 8, 12/rev shaded", fontsize=9)
+    bar_ax.set_xlabel("harmonic n [per rev]")
+    bar_ax.set_ylabel("amplitude $A_n$ [N]")
+    bar_ax.set_xticks(range(1, 13))
+    bar_ax.grid(alpha=0.3, axis="y")
+    bar_ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.0, 1.0), frameon=False)
+    fig.suptitle(f"{title}\nservo loads (tension +)", fontsize=9)
+    return fig
+
+
 BLADE_LOAD_FIGURES = (
     ("root_angles.png", "root angles"),
     ("flap_moment.png", "flap bending moment"),

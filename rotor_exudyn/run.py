@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rotor_exudyn.atomic import write_text_atomic
 from rotor_exudyn.airloads import AirloadField, FlightCase, integrate_rotor, load_flight_case
 from rotor_exudyn.analysis.blade_loads import summary_stations, write_blade_loads
 from rotor_exudyn.analysis.harmonics import harmonics
@@ -24,9 +25,12 @@ from rotor_exudyn.flight import (
 from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
 from rotor_exudyn.inputs import CaseError, RotorCase, load_case
 from rotor_exudyn.multibody.formulation import MultibodyFormulation
-from rotor_exudyn.multibody.loads import BladeInputs, PitchLinkControl
+from rotor_exudyn.analysis.servo_loads import SERVOS, ServoLoads, write_servo_loads
+from rotor_exudyn.inputs.swashplate import check_rotor_case
+from rotor_exudyn.multibody.loads import BladeInputs, PitchLinkControl, ServoControl
 from rotor_exudyn.multibody.rotor import MultibodyOptions, build_rotor
-from rotor_exudyn.plots import write_blade_load_plots
+from rotor_exudyn.multibody.swashplate import SwashplateCoupling
+from rotor_exudyn.plots import plot_servo_loads, write_blade_load_plots
 
 FORMULATIONS = ("multibody", "fem", "modal")
 # Coupled modes kept by the modal FEM (the seed paper's first 10).
@@ -62,6 +66,8 @@ class FlightRun:
     settings: FlightSettings
     solution: FlightSolution
     thrust: ThrustCheck
+    swashplate: SwashplateCoupling | None = None   # the plate the pitch links ride on, if any
+    servo_loads: ServoLoads | None = None          # its servo loads in the last revolution
 
 
 class FlightRunError(RuntimeError):
@@ -77,11 +83,14 @@ class FlightRunInterrupted(FlightRunError):
 
 
 def run_flight(rotor_case: RotorCase | str | Path, flight: FlightCase | str | Path, formulation: str = "multibody",
-               settings: FlightSettings = FlightSettings(), blades: int = 1, check_thrust_weight: bool = True) -> FlightRun:
+               settings: FlightSettings = FlightSettings(), blades: int = 1, check_thrust_weight: bool = True,
+               swashplate: SwashplateCoupling | None = None) -> FlightRun:
     """``blades`` blades of ``rotor_case`` under ``flight``, trimmed and marched to periodic.
 
     ``check_thrust_weight`` False accepts airloads whose thrust disagrees with the weight (the
-    check's result is recorded in the run either way).
+    check's result is recorded in the run either way). With ``swashplate`` every blade of the
+    rotor (multibody only) rides on the swashplate-servo subsystem, trimmed by the three servo
+    extensions; the swashplate file must state the rotor case's pitch links.
 
     Raises
     ------
@@ -95,15 +104,25 @@ def run_flight(rotor_case: RotorCase | str | Path, flight: FlightCase | str | Pa
     flight = flight if isinstance(flight, FlightCase) else load_flight_case(flight)
     check_consistent(rotor_case, flight)
     thrust = check_thrust(flight, enforce=check_thrust_weight)
-    model = build_formulation(formulation, rotor_case, flight, settings, blades)
+    if swashplate is not None:
+        if formulation != "multibody":
+            raise ValueError(f"the swashplate couples the multibody rotor, not the {formulation} formulation")
+        check_rotor_case(swashplate.params, rotor_case)
+        blades = rotor_case.rotor.blades
+    model = build_formulation(formulation, rotor_case, flight, settings, blades, swashplate)
     target = TrimTarget.from_controls(flight.spec.controls)
+
+    def finished(solution: FlightSolution) -> FlightRun:
+        servo = getattr(model, "last_servo_loads", None)
+        return FlightRun(rotor_case, flight, settings, solution, thrust, swashplate, servo)
+
     try:
         solution = solve_flight(model, target, settings, inputs_info(flight))
     except FlightSolutionError as error:
-        partial = None if error.partial is None else FlightRun(rotor_case, flight, settings, error.partial, thrust)
+        partial = None if error.partial is None else finished(error.partial)
         kind = FlightRunInterrupted if isinstance(error, FlightInterrupted) else FlightRunError
         raise kind(str(error), partial) from error
-    return FlightRun(rotor_case, flight, settings, solution, thrust)
+    return finished(solution)
 
 
 def check_thrust(flight: FlightCase, enforce: bool = True, margin: float = THRUST_WEIGHT_MARGIN) -> ThrustCheck:
@@ -118,12 +137,13 @@ def check_thrust(flight: FlightCase, enforce: bool = True, margin: float = THRUS
     return check
 
 
-def build_formulation(name: str, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings, blades: int):
+def build_formulation(name: str, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings, blades: int,
+                      swashplate: SwashplateCoupling | None = None):
     """The named formulation's model of ``rotor_case`` driven by ``flight``'s inputs."""
     if name not in FORMULATIONS:
         raise ValueError(f"unknown formulation {name!r}: one of {', '.join(FORMULATIONS)}")
     try:
-        return _build(name, rotor_case, flight, settings, blades)
+        return _build(name, rotor_case, flight, settings, blades, swashplate)
     except CaseError:
         raise
     except ValueError as error:
@@ -132,15 +152,17 @@ def build_formulation(name: str, rotor_case: RotorCase, flight: FlightCase, sett
         raise CaseError(rotor_case.source, "", f"{error} (flight case {flight.spec.source}, formulation {name})") from error
 
 
-def _build(name: str, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings, blades: int):
+def _build(name: str, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings, blades: int,
+           swashplate: SwashplateCoupling | None = None):
     if name in ("fem", "modal"):
         if blades != 1:
             raise ValueError(f"the {name} formulation models one blade in the rotating frame, not {blades}")
         solver = FemSolverSettings(modes=MODAL_MODES if name == "modal" else None)
         inputs = FemInputs(airloads=flight_airloads(flight), damper_force_N=damper_force(flight))
         return FemFormulation(rotor_case, inputs, flight.spec.damping, settings, solver)
-    model = build_rotor(rotor_case, MultibodyOptions(damping=flight.spec.damping), blades=blades)
-    inputs = BladeInputs(control=PitchLinkControl(), damper_force_N=damper_force(flight), airloads=flight_airloads(flight))
+    model = build_rotor(rotor_case, MultibodyOptions(damping=flight.spec.damping), blades=blades, swashplate=swashplate)
+    control = PitchLinkControl() if swashplate is None else ServoControl()
+    inputs = BladeInputs(control=control, damper_force_N=damper_force(flight), airloads=flight_airloads(flight))
     return MultibodyFormulation(model, inputs, settings)
 
 
@@ -182,7 +204,8 @@ FORMULATION_DESCRIPTIONS = {
 def title(run: FlightRun) -> str:
     """Plot title: SYNTHETIC first when any input is a stand-in."""
     label = "SYNTHETIC inputs (not flight data) - " if run.solution.synthetic_inputs else ""
-    return f"{label}{run.flight.spec.name}, {FORMULATION_TITLES.get(run.solution.formulation, run.solution.formulation)}"
+    plate = "" if run.swashplate is None else f", {len(run.solution.loads)} blades on the swashplate ({run.swashplate.mass_kg:g} kg)"
+    return f"{label}{run.flight.spec.name}, {FORMULATION_TITLES.get(run.solution.formulation, run.solution.formulation)}{plate}"
 
 
 def _degrees(values) -> dict:
@@ -236,14 +259,27 @@ def summary(run: FlightRun, failure: str | None = None) -> dict:
         "thrust_check": {"airload_thrust_N": run.thrust.thrust_N, "weight_N": run.thrust.weight_N,
                          "ratio": run.thrust.ratio, "margin": run.thrust.margin, "enforced": run.thrust.enforced},
     }
+    data["blades"] = len(solution.loads)
+    if run.swashplate is not None:
+        data["swashplate"] = swashplate_summary(run)
+    if run.servo_loads is not None:
+        data["servo_loads_N"] = run.servo_loads.summary()
     if failure is not None:
         data["failure"] = failure
     if solution.trim is not None:
         trim = solution.trim
         data["root_pitch_deg"] = _degrees(trim.achieved_rad)
         data["root_pitch_target_deg"] = _degrees(trim.target.as_array())
-        data["trim_controls"] = {"unit": trim.control_unit, **dict(zip(("0", "1c", "1s"), (float(c) for c in trim.controls)))}
+        names = ("0", "1c", "1s") if run.swashplate is None else tuple(f"{servo}_servo" for servo in SERVOS)
+        data["trim_controls"] = {"unit": trim.control_unit, **dict(zip(names, (float(c) for c in trim.controls)))}
     return data
+
+
+def swashplate_summary(run: FlightRun) -> dict:
+    coupling = run.swashplate
+    return {"parameters_file": _shown(coupling.params.source), "mass_kg": coupling.mass_kg,
+            "rotation_terms": coupling.rotation_terms.value,
+            "pitch_link_lean_deg": float(np.degrees(coupling.params.pitch_link.inclination_rad))}
 
 
 def run_info(run: FlightRun) -> dict:
@@ -267,8 +303,31 @@ def write_run(run: FlightRun, out: Path, failure: str | None = None) -> list[Pat
     paths = write_blade_loads(loads, out, run.solution.provenance, marker)
     label = title(run) if marker is None else f"{title(run)} - {'PARTIAL' if failure else marker}"
     paths += write_blade_load_plots(loads, label, out)
+    if run.servo_loads is not None:
+        paths += _write_swashplate_files(run, out, marker)
     for name, data in (("summary.json", summary(run, failure)), ("run_info.json", run_info(run))):
         path = out / name
         path.write_text(json.dumps(data, indent=2) + "\n")
         paths.append(path)
     return paths
+
+
+def _write_swashplate_files(run: FlightRun, out: Path, marker: str | None) -> list[Path]:
+    """``servo_loads.csv`` and ``pitch_link_load.csv``, blade 1's pitch-link load as the vertical
+    pull on the plate (tension x cos of the link's lean), steady value included, in the format
+    ``swashplate servo-loads --pitch-link-loads`` reads."""
+    note = run.solution.provenance if marker is None else f"{marker}; {run.solution.provenance}"
+    paths = [write_servo_loads(run.servo_loads, out / "servo_loads.csv", note)]
+    loads = run.solution.loads[0]
+    link = run.swashplate.params.pitch_link
+    pull = loads.pitch_link_N * link.vertical_share
+    lines = [f"# provenance: blade 1's pitch-link load of this run ({FORMULATION_TITLES.get(run.solution.formulation, run.solution.formulation)}, "
+             f"{run.flight.spec.name}) times cos {np.degrees(link.inclination_rad):.3f} deg, the vertical pull on the swashplate; {note}",
+             "psi_deg,P_N"]
+    lines += [f"{np.degrees(psi):.6f},{value:.6f}" for psi, value in zip(loads.psi_rad, pull)]
+    path = out / "pitch_link_load.csv"
+    write_text_atomic(path, "\n".join(lines) + "\n")
+    figure = out / "servo_loads.png"
+    label = title(run) if marker is None else f"{title(run)} - {marker.split(':')[0]}"
+    plot_servo_loads(run.servo_loads, label).savefig(figure, dpi=110)
+    return paths + [path, figure]

@@ -249,3 +249,26 @@ def test_a_formulation_that_cannot_model_the_files_is_an_input_error(tmp_path, c
         code, err = run_cli(["run", "--blade", blade, "--formulation", formulation, "--out", tmp_path / formulation], capsys)
         assert code == 2
         assert "hingeless root" in err and "blade.toml" in err
+
+
+@pytest.mark.parametrize("args, message", [
+    (["run", "--swashplate-mass-kg", "50"], "--swashplate-mass-kg needs --swashplate"),
+    (["run", "--swashplate", "--swashplate-mass-kg", "-1"], "must be a finite number >= 0"),
+    (["run", "--swashplate", "--formulation", "fem"], "couples the multibody rotor"),
+])
+def test_swashplate_options_that_cannot_work_are_input_errors(tmp_path, capsys, args, message):
+    code, err = run_cli(args + ["--out", tmp_path / "o"], capsys)
+    assert code == 2 and message in err
+
+
+def test_a_rotor_case_whose_pitch_links_differ_from_the_swashplate_files_is_an_input_error(tmp_path, capsys):
+    """The pitch links are stated once, in the rotor case the swashplate file names; a run with
+    another rotor case must agree with it or stop before any work."""
+    import shutil
+
+    shutil.copy(UH60A / "blade_properties.csv", tmp_path / "blade_properties.csv")
+    text = (UH60A / "blade.toml").read_text().replace("pitch_link_length_m = 0.45", "pitch_link_length_m = 0.50")
+    (tmp_path / "blade.toml").write_text(text)
+    code, err = run_cli(["run", "--blade", tmp_path / "blade.toml", "--swashplate", "--out", tmp_path / "o"], capsys)
+    assert code == 2 and "state the pitch links once" in err and "swashplate.toml" in err
+    assert not (tmp_path / "o").exists()

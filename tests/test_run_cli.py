@@ -1,6 +1,8 @@
 """``rotor-exudyn run`` on the bundled UH-60A case: the documented outputs exist and say what they are."""
 import json
 
+import pytest
+
 from rotor_exudyn.cli import main
 
 
@@ -122,3 +124,28 @@ def test_compare_writes_the_documented_json_tables_and_figures(tmp_path, capsys)
 def test_compare_rejects_an_unknown_formulation(tmp_path, capsys):
     assert main(["compare", "--formulations", "multibody,beam", "--out", str(tmp_path / "x")]) == 2
     assert "--formulations" in capsys.readouterr().err
+
+
+def test_run_on_the_swashplate_writes_servo_loads_and_the_pitch_link_load_the_standalone_model_reads(tmp_path, capsys):
+    """Two revolutions of the four-blade rotor on the swashplate (not converged, exit 4): the
+    documented files and summary keys, and the pitch-link file read back by the swashplate model."""
+    import numpy as np
+    from rotor_exudyn import swashplate as sp
+
+    out = tmp_path / "run"
+    status = main(["run", "--out", str(out), "--max-revolutions", "2", "--swashplate", "--swashplate-mass-kg", "50"])
+    assert status == 4
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["blades"] == 4 and summary["swashplate"]["mass_kg"] == 50.0
+    assert set(summary["servo_loads_N"]) == {"forward", "lateral", "aft"}
+    for servo in summary["servo_loads_N"].values():
+        assert [row[0] for row in servo["harmonics"]] == list(range(13)) and servo["peak_to_peak"] > 0.0
+    assert set(summary["trim_controls"]) == {"unit", "forward_servo", "lateral_servo", "aft_servo"}
+    lines = (out / "servo_loads.csv").read_text().splitlines()
+    assert lines[0].startswith("# provenance: NOT CONVERGED") and lines[1] == "psi_deg,forward_N,lateral_N,aft_N"
+    assert len(lines) == 2 + 360
+    table = sp.load_pitch_link_loads(out / "pitch_link_load.csv")
+    assert table.psi_rad.size == 360 and "vertical pull" in table.provenance and "NOT CONVERGED" in table.provenance
+    # the file holds the whole load, steady value included: its mean is the summary's steady tension times cos(lean)
+    lean = np.radians(summary["swashplate"]["pitch_link_lean_deg"])
+    assert table.load_N.mean() == pytest.approx(summary["pitch_link_load_N"]["steady"] * np.cos(lean), rel=2e-3)

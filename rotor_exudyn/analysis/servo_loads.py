@@ -27,10 +27,13 @@ class ServoLoads:
     ------
     psi_rad : (n,) [rad]
     loads_N : (n, 3) forward, lateral, aft, + tension [N]
+    pitch_link_pull_N : (n, blades) what the plate carries: the vertical component of each pitch
+        link's force at its foot, + up (the link in tension) [N]
     """
 
     psi_rad: np.ndarray
     loads_N: np.ndarray
+    pitch_link_pull_N: np.ndarray
 
     def harmonics(self, n_max: int = SERVO_HARMONICS) -> dict[str, Harmonics]:
         return {name: harmonics(self.loads_N[:, s], n_max) for s, name in enumerate(SERVOS)}

@@ -13,14 +13,18 @@ from pathlib import Path
 
 from rotor_exudyn.atomic import atomic_folder, write_text_atomic
 from rotor_exudyn.cli.common import (
-    EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK, EXIT_SOLVER, check_output_dir, check_output_file, positive_float, positive_int,
+    EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK, EXIT_SOLVER, UsageError, check_output_dir, check_output_file, non_negative_float,
+    positive_float, positive_int,
 )
 from rotor_exudyn.flight import FlightSettings
+from rotor_exudyn.inputs.swashplate import load_parameters
+from rotor_exudyn.multibody.swashplate import SwashplateCoupling
 from rotor_exudyn.run import FORMULATIONS, FlightRun, FlightRunError, FlightRunInterrupted, run_flight, summary, write_run
 
 DATA = Path(__file__).resolve().parent.parent.parent / "data" / "uh60a"
 DEFAULT_CASE = DATA / "c8534" / "case.toml"
 DEFAULT_BLADE = DATA / "blade.toml"
+DEFAULT_SWASHPLATE = DATA / "swashplate.toml"
 
 
 def add_case_arguments(parser) -> None:
@@ -51,6 +55,14 @@ def add_cli(commands) -> None:
     run.add_argument("--out", metavar="DIR", type=Path, default=Path("results/uh60a_c8534"), help="output folder, replaced whole [results/uh60a_c8534]")
     run.add_argument("--json", metavar="PATH", type=Path, help="also write the JSON summary here [OUT/summary.json only]")
     add_march_arguments(run)
+    plate = run.add_argument_group("swashplate", "the four-blade rotor on the swashplate-servo subsystem (multibody only)")
+    plate.add_argument("--swashplate", action="store_true",
+                       help="put every blade's pitch link on the swashplate, trimmed by the three servo extensions; adds "
+                            "servo_loads.csv, pitch_link_load.csv and servo_loads_N in summary.json")
+    plate.add_argument("--swashplate-mass-kg", metavar="KG", type=non_negative_float, default=None,
+                       help="swashplate mass [kg], >= 0 (0: no plate inertia) [the parameter file's mass_kg, 75 for the UH-60A]")
+    plate.add_argument("--swashplate-parameters", metavar="FILE", type=Path, default=DEFAULT_SWASHPLATE,
+                       help="swashplate TOML [data/uh60a/swashplate.toml]")
     run.set_defaults(handler=_run)
 
 
@@ -59,8 +71,10 @@ def _run(args) -> int:
     if args.json is not None:
         check_output_file(args.json, "--json")
     settings = march_settings(args)
+    coupling = _swashplate(args)
     try:
-        run = run_flight(args.blade, args.case, args.formulation, settings, check_thrust_weight=not args.allow_thrust_mismatch)
+        run = run_flight(args.blade, args.case, args.formulation, settings, check_thrust_weight=not args.allow_thrust_mismatch,
+                         swashplate=coupling)
     except FlightRunError as error:
         print(f"rotor-exudyn: {error}", file=sys.stderr)
         if error.partial is not None:
@@ -80,6 +94,18 @@ def _run(args) -> int:
     if solution.synthetic_inputs:
         print("note: the inputs are SYNTHETIC stand-ins, not flight data (see their provenance lines)")
     return EXIT_OK if solution.converged else EXIT_NOT_CONVERGED
+
+
+def _swashplate(args) -> SwashplateCoupling | None:
+    """The swashplate of ``--swashplate`` (its parameter file read here: a CaseError is an input error)."""
+    if not args.swashplate:
+        if args.swashplate_mass_kg is not None:
+            raise UsageError("--swashplate-mass-kg needs --swashplate")
+        return None
+    if args.formulation != "multibody":
+        raise UsageError(f"--swashplate couples the multibody rotor, not --formulation {args.formulation}")
+    params = load_parameters(args.swashplate_parameters)
+    return SwashplateCoupling(params, params.mass_kg if args.swashplate_mass_kg is None else args.swashplate_mass_kg)
 
 
 def _write(run: FlightRun, args, failure: str | None = None) -> None:

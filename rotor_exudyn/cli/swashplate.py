@@ -6,14 +6,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 
 import numpy as np
 
 from rotor_exudyn.atomic import write_text_atomic
-from rotor_exudyn.cli.common import check_output_file
+from rotor_exudyn.cli.common import check_output_file, non_negative_float
 from rotor_exudyn.conventions import DEG, FT_LBF_PER_DEG
 from rotor_exudyn.swashplate import (
     DEFAULT_PARAMETERS, PAPER_FREQUENCIES_PER_REV, STATIC_CASES, RotationTerms, build_dynamics,
@@ -30,7 +29,7 @@ def add_cli(commands: argparse._SubParsersAction) -> None:
     common.add_argument("--json", metavar="PATH", type=Path, required=True, help="write the results as JSON to this file")
     loads = actions.add_parser("servo-loads", parents=[common], help="servo loads under phase-shifted pitch-link loads")
     loads.add_argument("--pitch-link-loads", metavar="FILE", type=Path, required=True, help="CSV psi_deg,P_N of blade 1 over one revolution")
-    loads.add_argument("--mass-kg", metavar="KG", type=_mass_kg, required=True, help="swashplate mass [kg], >= 0 (0: pure force transfer)")
+    loads.add_argument("--mass-kg", metavar="KG", type=non_negative_float, required=True, help="swashplate mass [kg], >= 0 (0: pure force transfer)")
     loads.add_argument("--rotation-terms", choices=[terms.value for terms in RotationTerms], default=RotationTerms.GYROSCOPIC.value,
                             help="swashplate rotation terms: derived gyroscopic, as printed in the paper, or none [gyroscopic]")
     loads.set_defaults(handler=_cli_servo_loads)
@@ -43,18 +42,8 @@ def add_cli(commands: argparse._SubParsersAction) -> None:
     static.set_defaults(handler=_cli_static)
 
 
-def _mass_kg(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-    if not (math.isfinite(value) and value >= 0.0):
-        raise argparse.ArgumentTypeError(f"must be a finite mass >= 0 kg, got {text!r}")
-    return value
-
-
 def _positive_mass_kg(text: str) -> float:
-    value = _mass_kg(text)
+    value = non_negative_float(text)
     if value == 0.0:
         raise argparse.ArgumentTypeError("must be > 0 (a massless swashplate has no natural frequencies)")
     return value

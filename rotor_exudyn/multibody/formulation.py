@@ -218,7 +218,9 @@ class _RevolutionReader:
         q_dot = self._rows(mbs, plate.velocities_sensor, t_start, h)
         order, psi = self._azimuth_order(q[:, 0], 0.0)
         loads = servo_loads_from_motion(plate.dynamics, q[:, 1:4], q_dot[:, 1:4], extensions_m)
-        return ServoLoads(psi_rad=psi, loads_N=loads[order])
+        # The link's force on its base, global z = hub z: the upward pull the base passes to the plate.
+        pull = np.column_stack([self._rows(mbs, blade.pitch_link_force_sensor, t_start, h)[:, 3] for blade in self.model.blades])
+        return ServoLoads(psi_rad=psi, loads_N=loads[order], pitch_link_pull_N=pull[order])
 
     def _azimuth_order(self, t, azimuth_offset_rad):
         """(order, psi): the samples sorted by the blade's azimuth from 0 on the integer step grid

@@ -8,7 +8,8 @@ Sketch of one blade (rotating hub frame R; x outboard, y towards the leading edg
                   |  pitch link: spring-damper k_pl = K_control / (a cos i)^2, leaning i
                   |
                   x  <- pitch-link base: rotates with the hub, vertical displacement prescribed
-                     (z_b(psi) = z_0 + z_1c cos psi + z_1s sin psi, trimmed to the root pitch)
+                     (z_b(psi) = z_0 + z_1c cos psi + z_1s sin psi, trimmed to the root pitch),
+                     or set by the swashplate under it (``multibody.swashplate``)
 
     hub ====[e]=== beam (20 geometrically exact elements, last 3 along the swept tip) ===> tip
             ^ spherical joint: coincident flap, lag and pitch rotations at the hinge offset e,

@@ -47,7 +47,6 @@ from rotor_exudyn.swashplate.identification import (
 from rotor_exudyn.swashplate.seven_dof import (
     CoupledModel, CoupledSolution, RootMoment, TrimResult, build_coupled_model, servo_pitch_jacobian, solve_coupled_periodic, trim_servo_extensions,
 )
-from rotor_exudyn.inputs.swashplate import PitchLinkLoadTable, load_parameters, load_pitch_link_loads  # noqa: E402 (after the modules it reads into)
 from rotor_exudyn.analysis.harmonics import fourier_differentiation_matrix, periodic_interpolant  # noqa: E402
 
 __all__ = [
@@ -97,3 +96,14 @@ __all__ = [
     "tischenko_mass_kg",
     "trim_servo_extensions",
 ]
+
+_READERS = ("PitchLinkLoadTable", "load_parameters", "load_pitch_link_loads")
+
+
+def __getattr__(name: str):
+    # The input readers live in rotor_exudyn.inputs.swashplate, which imports this package's
+    # modules: they are fetched on first use, not at import, so either side may be imported first.
+    if name in _READERS:
+        from rotor_exudyn.inputs import swashplate as readers
+        return getattr(readers, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
