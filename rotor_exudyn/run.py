@@ -260,6 +260,8 @@ def summary(run: FlightRun, failure: str | None = None) -> dict:
                          "ratio": run.thrust.ratio, "margin": run.thrust.margin, "enforced": run.thrust.enforced},
     }
     data["blades"] = len(solution.loads)
+    if len(solution.loads) > 1:
+        data["per_blade"] = [_blade_summary(k, blade) for k, blade in enumerate(solution.loads, start=1)]
     if run.swashplate is not None:
         data["swashplate"] = swashplate_summary(run)
     if run.servo_loads is not None:
@@ -273,6 +275,14 @@ def summary(run: FlightRun, failure: str | None = None) -> dict:
         names = ("0", "1c", "1s") if run.swashplate is None else tuple(f"{servo}_servo" for servo in SERVOS)
         data["trim_controls"] = {"unit": trim.control_unit, **dict(zip(names, (float(c) for c in trim.controls)))}
     return data
+
+
+def _blade_summary(number: int, loads) -> dict:
+    """One blade's pitch-link load and root pitch: what tells the blades of a rotor apart."""
+    pitch = harmonics(loads.root_pitch_rad, 1)
+    return {"blade": number,
+            "pitch_link_load_N": {"steady": float(loads.pitch_link_N.mean()), "peak_to_peak": float(np.ptp(loads.pitch_link_N))},
+            "root_pitch_deg": {"steady": float(np.degrees(pitch.steady)), "amplitude_1_per_rev": float(np.degrees(pitch.amplitude[1]))}}
 
 
 def swashplate_summary(run: FlightRun) -> dict:
@@ -303,6 +313,8 @@ def write_run(run: FlightRun, out: Path, failure: str | None = None) -> list[Pat
     paths = write_blade_loads(loads, out, run.solution.provenance, marker)
     label = title(run) if marker is None else f"{title(run)} - {'PARTIAL' if failure else marker}"
     paths += write_blade_load_plots(loads, label, out)
+    if len(run.solution.loads) > 1:
+        paths.append(_write_blades_table(run, out, marker))
     if run.servo_loads is not None:
         paths += _write_swashplate_files(run, out, marker)
     for name, data in (("summary.json", summary(run, failure)), ("run_info.json", run_info(run))):
@@ -331,3 +343,19 @@ def _write_swashplate_files(run: FlightRun, out: Path, marker: str | None) -> li
     label = title(run) if marker is None else f"{title(run)} - {marker.split(':')[0]}"
     plot_servo_loads(run.servo_loads, label).savefig(figure, dpi=110)
     return paths + [path, figure]
+
+
+def _write_blades_table(run: FlightRun, out: Path, marker: str | None) -> Path:
+    """``blades.csv``: every blade's root angles and pitch-link load, each on its own azimuth."""
+    note = run.solution.provenance if marker is None else f"{marker}; {run.solution.provenance}"
+    blades = run.solution.loads
+    names = [f"blade_{k}_{quantity}" for k in range(1, len(blades) + 1)
+             for quantity in ("root_flap_deg", "root_lag_deg", "root_pitch_deg", "pitch_link_N")]
+    lines = [f"# provenance: {note}", "# each blade's samples at its own azimuth psi_k = psi_deg", "psi_deg," + ",".join(names)]
+    for j, psi in enumerate(blades[0].psi_rad):
+        values = [v for b in blades for v in (np.degrees(b.root_flap_rad[j]), np.degrees(b.root_lag_rad[j]),
+                                              np.degrees(b.root_pitch_rad[j]), b.pitch_link_N[j])]
+        lines.append(f"{np.degrees(psi):.6f}," + ",".join(f"{v:.6f}" for v in values))
+    path = out / "blades.csv"
+    write_text_atomic(path, "\n".join(lines) + "\n")
+    return path

@@ -141,6 +141,10 @@ def test_run_on_the_swashplate_writes_servo_loads_and_the_pitch_link_load_the_st
     for servo in summary["servo_loads_N"].values():
         assert [row[0] for row in servo["harmonics"]] == list(range(13)) and servo["peak_to_peak"] > 0.0
     assert set(summary["trim_controls"]) == {"unit", "forward_servo", "lateral_servo", "aft_servo"}
+    assert [blade["blade"] for blade in summary["per_blade"]] == [1, 2, 3, 4]
+    assert summary["per_blade"][0]["pitch_link_load_N"]["peak_to_peak"] == pytest.approx(summary["pitch_link_load_N"]["peak_to_peak"])
+    header = (out / "blades.csv").read_text().splitlines()[2].split(",")
+    assert header[0] == "psi_deg" and len(header) == 1 + 4 * 4 and header[-1] == "blade_4_pitch_link_N"
     lines = (out / "servo_loads.csv").read_text().splitlines()
     assert lines[0].startswith("# provenance: NOT CONVERGED") and lines[1] == "psi_deg,forward_N,lateral_N,aft_N"
     assert len(lines) == 2 + 360

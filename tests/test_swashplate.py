@@ -478,8 +478,11 @@ def test_the_multibody_blade_builds_the_pitch_link_the_swashplate_model_reads(pa
         assert np.linalg.norm(horn - foot) == pytest.approx(params.pitch_link.length_m, rel=1e-12)
         lean = math.asin(math.hypot(*(horn - foot)[:2]) / np.linalg.norm(horn - foot))
         assert lean == pytest.approx(params.pitch_link.inclination_rad, rel=1e-9)
-    # the horn arm and the stiffness that k_pl h^2 = K gives, seen by the blade and by the swashplate alike
-    assert blade.pitch_link_stiffness_N_per_m == pytest.approx(params.pitch_link_stiffness_N_per_m, rel=1e-12)
+    # one root spring K: the swashplate's vertical link, k_pl h^2, and the blade's leaning one, k (h cos i)^2
+    root_spring = params.pitch_link_stiffness_N_per_m * params.pitch_horn_arm_m**2
+    assert root_spring == pytest.approx(case.root.control_stiffness_Nm_per_rad, rel=1e-12)
+    lever = blade.horn_arm_m * params.pitch_link.vertical_share
+    assert blade.pitch_link_stiffness_N_per_m * lever**2 == pytest.approx(root_spring, rel=1e-12)
     assert blade.horn_arm_m == pytest.approx(params.pitch_horn_arm_m, rel=1e-12)
 
 

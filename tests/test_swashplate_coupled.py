@@ -179,7 +179,8 @@ def test_the_coupled_rotors_static_control_stiffness_is_the_standalone_models(pa
 
 @pytest.fixture(scope="module")
 def periodic_run():
-    """Counter 9017 on the 75 kg plate, marched to the periodicity test (about 26 revolutions)."""
+    """Counter 9017 on the 75 kg plate, marched to the periodicity test (26 revolutions, about
+    100 s: the one converged run of the four-blade rotor in the suite)."""
     from rotor_exudyn.run import run_flight
 
     params = sp.load_parameters()
@@ -187,7 +188,6 @@ def periodic_run():
                       swashplate=SwashplateCoupling(params, 75.0))
 
 
-@pytest.mark.slow
 def test_identical_blades_load_the_servos_at_4n_per_rev_only(periodic_run):
     """Four identical blades, each a quarter revolution behind the one before: every servo load is
     periodic in a quarter revolution. The blades are identical only to what the march has left,
@@ -202,7 +202,6 @@ def test_identical_blades_load_the_servos_at_4n_per_rev_only(periodic_run):
     assert run.solution.estimated_error < 1e-2
 
 
-@pytest.mark.slow
 def test_the_seven_dof_model_and_the_exudyn_rotor_need_the_same_servo_strokes(periodic_run):
     """Both trim blade 1 to the flight's root pitch. The Exudyn rotor's servo strokes, put into the
     7-DOF model with the airloads' root pitching moment, give that root pitch to within 1 deg
