@@ -29,72 +29,74 @@ load of blade k, + tension (pulls the horn down, the swashplate up) [N]; R_f, R_
 loads, + tension (pulls the swashplate down) [N]; y_f, y_l, y_a commanded servo extensions,
 + up [m]; theta_k root pitch of blade k, + nose up [rad]; Omega rotor speed [rad/s].
 """
-from rotor_exudyn.swashplate.parameters import (
-    BLADES, DEFAULT_PARAMETERS, SERVOS, SwashplateParameters, tischenko_mass_kg,
-)
+from rotor_exudyn.analysis.harmonics import fourier_differentiation_matrix, periodic_interpolant
+from rotor_exudyn.swashplate.parameters import BLADES, DEFAULT_PARAMETERS, SERVOS, SwashplateParameters, tischenko_mass_kg
+from rotor_exudyn.swashplate.geometry import PitchLinkGeometry, pitch_link_geometry
 from rotor_exudyn.swashplate.kinematics import (
-    NetPitchLinkLoad, disk_rows, generalised_pitch_link_force, net_pitch_link_load, phase_shifted_blade_loads, pitch_link_azimuths, servo_deflections, servo_loads_from_reactions, servo_rows,
+    NetPitchLinkLoad, disk_rows, generalised_pitch_link_force, net_pitch_link_load, phase_shifted_blade_loads,
+    pitch_link_azimuths, servo_deflections, servo_loads_from_reactions, servo_rows,
 )
 from rotor_exudyn.swashplate.static import (
     STATIC_CASES, StaticLoadCase, StaticResponse, root_compliance, servo_stiffness_matrix, static_response,
 )
 from rotor_exudyn.swashplate.dynamics import (
-    RotationTerms, ServoLoadSolution, SwashplateDynamics, build_dynamics, gyroscopic_matrix, natural_frequencies_per_rev, pitch_link_support_stiffness, servo_loads_from_motion, solve_servo_loads,
+    RotationTerms, ServoLoadSolution, SwashplateDynamics, build_dynamics, gyroscopic_matrix, natural_frequencies_per_rev,
+    pitch_link_support_stiffness, servo_loads_from_motion, solve_servo_loads,
 )
-from rotor_exudyn.swashplate.identification import (
-    PAPER_FREQUENCIES_PER_REV, GyrationFit, identify_gyration_ratio,
-)
+from rotor_exudyn.swashplate.identification import PAPER_FREQUENCIES_PER_REV, GyrationFit, identify_gyration_ratio
 from rotor_exudyn.swashplate.seven_dof import (
-    CoupledModel, CoupledSolution, RootMoment, TrimResult, build_coupled_model, servo_pitch_jacobian, solve_coupled_periodic, trim_servo_extensions,
+    CoupledModel, CoupledSolution, RootMoment, TrimResult, build_coupled_model, servo_pitch_jacobian,
+    solve_coupled_periodic, trim_servo_extensions,
 )
-from rotor_exudyn.analysis.harmonics import fourier_differentiation_matrix, periodic_interpolant  # noqa: E402
 
 __all__ = [
     "BLADES",
+    "build_coupled_model",
+    "build_dynamics",
     "CoupledModel",
     "CoupledSolution",
     "DEFAULT_PARAMETERS",
-    "GyrationFit",
-    "NetPitchLinkLoad",
-    "PAPER_FREQUENCIES_PER_REV",
-    "PitchLinkLoadTable",
-    "RootMoment",
-    "RotationTerms",
-    "SERVOS",
-    "STATIC_CASES",
-    "ServoLoadSolution",
-    "StaticLoadCase",
-    "StaticResponse",
-    "SwashplateDynamics",
-    "SwashplateParameters",
-    "TrimResult",
-    "build_coupled_model",
-    "build_dynamics",
     "disk_rows",
     "fourier_differentiation_matrix",
     "generalised_pitch_link_force",
+    "GyrationFit",
     "gyroscopic_matrix",
     "identify_gyration_ratio",
     "load_parameters",
     "load_pitch_link_loads",
     "natural_frequencies_per_rev",
     "net_pitch_link_load",
+    "NetPitchLinkLoad",
+    "PAPER_FREQUENCIES_PER_REV",
     "periodic_interpolant",
     "phase_shifted_blade_loads",
     "pitch_link_azimuths",
+    "pitch_link_geometry",
     "pitch_link_support_stiffness",
+    "PitchLinkGeometry",
+    "PitchLinkLoadTable",
     "root_compliance",
+    "RootMoment",
+    "RotationTerms",
     "servo_deflections",
+    "servo_loads_from_motion",
     "servo_loads_from_reactions",
+    "servo_pitch_jacobian",
     "servo_rows",
     "servo_stiffness_matrix",
+    "ServoLoadSolution",
+    "SERVOS",
     "solve_coupled_periodic",
-    "servo_loads_from_motion",
-    "servo_pitch_jacobian",
     "solve_servo_loads",
+    "STATIC_CASES",
     "static_response",
+    "StaticLoadCase",
+    "StaticResponse",
+    "SwashplateDynamics",
+    "SwashplateParameters",
     "tischenko_mass_kg",
     "trim_servo_extensions",
+    "TrimResult",
 ]
 
 _READERS = ("PitchLinkLoadTable", "load_parameters", "load_pitch_link_loads")
