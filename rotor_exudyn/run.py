@@ -325,18 +325,17 @@ def write_run(run: FlightRun, out: Path, failure: str | None = None) -> list[Pat
 
 
 def _write_swashplate_files(run: FlightRun, out: Path, marker: str | None) -> list[Path]:
-    """``servo_loads.csv`` and ``pitch_link_load.csv``, blade 1's pitch-link load as the vertical
-    pull on the plate (tension x cos of the link's lean), steady value included, in the format
-    ``swashplate servo-loads --pitch-link-loads`` reads."""
+    """``servo_loads.csv``, ``servo_loads.png`` and ``pitch_link_load.csv``: blade 1's pitch-link
+    load as the plate carries it, the vertical component of the link's force at its foot, steady
+    value included, in the format ``swashplate servo-loads --pitch-link-loads`` reads."""
     note = run.solution.provenance if marker is None else f"{marker}; {run.solution.provenance}"
     paths = [write_servo_loads(run.servo_loads, out / "servo_loads.csv", note)]
-    loads = run.solution.loads[0]
-    link = run.swashplate.params.pitch_link
-    pull = loads.pitch_link_N * link.vertical_share
+    pull = run.servo_loads.pitch_link_pull_N[:, 0]
     lines = [f"# provenance: blade 1's pitch-link load of this run ({FORMULATION_TITLES.get(run.solution.formulation, run.solution.formulation)}, "
-             f"{run.flight.spec.name}) times cos {np.degrees(link.inclination_rad):.3f} deg, the vertical pull on the swashplate; {note}",
+             f"{run.flight.spec.name}): the vertical pull on the swashplate (the link leans "
+             f"{np.degrees(run.swashplate.params.pitch_link.inclination_rad):.2f} deg at rest); {note}",
              "psi_deg,P_N"]
-    lines += [f"{np.degrees(psi):.6f},{value:.6f}" for psi, value in zip(loads.psi_rad, pull)]
+    lines += [f"{np.degrees(psi):.6f},{value:.6f}" for psi, value in zip(run.servo_loads.psi_rad, pull)]
     path = out / "pitch_link_load.csv"
     write_text_atomic(path, "\n".join(lines) + "\n")
     figure = out / "servo_loads.png"

@@ -150,6 +150,9 @@ def test_run_on_the_swashplate_writes_servo_loads_and_the_pitch_link_load_the_st
     assert len(lines) == 2 + 360
     table = sp.load_pitch_link_loads(out / "pitch_link_load.csv")
     assert table.psi_rad.size == 360 and "vertical pull" in table.provenance and "NOT CONVERGED" in table.provenance
-    # the file holds the whole load, steady value included: its mean is the summary's steady tension times cos(lean)
-    lean = np.radians(summary["swashplate"]["pitch_link_lean_deg"])
-    assert table.load_N.mean() == pytest.approx(summary["pitch_link_load_N"]["steady"] * np.cos(lean), rel=2e-3)
+    # the whole load, steady value included, as the plate carries it: blade 1's link tension times the
+    # cosine of the link's lean, 8.6 deg at rest; the horn turns with the root pitch (up to 24 deg in
+    # these start-up revolutions), which moves the lean by h (1 - cos 24 deg) / L = 2 deg and more
+    tension = np.loadtxt(out / "blades.csv", delimiter=",", comments="#", skiprows=3)[:, 4]
+    lean = np.degrees(np.arccos(table.load_N / tension))
+    assert np.abs(lean - summary["swashplate"]["pitch_link_lean_deg"]).max() < 5.0

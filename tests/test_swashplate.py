@@ -523,3 +523,14 @@ def test_a_pitch_link_too_short_for_its_foot_is_rejected(tmp_path, length_m, pro
     (tmp_path / "swashplate.toml").write_text(text)
     with pytest.raises(CaseError, match=problem):
         sp.load_parameters(tmp_path / "swashplate.toml")
+
+
+def test_a_rotor_case_without_pitch_links_cannot_ride_on_the_swashplate(params, tmp_path):
+    from rotor_exudyn.inputs import load_case
+    from rotor_exudyn.inputs.swashplate import check_rotor_case
+    from rotor_exudyn.validation.uniform_blade import uniform_case
+
+    hingeless = uniform_case(tmp_path, r0=0.38, length=7.8, mass=13.9, ei_flap=2e5, ei_lag=3.5e6, gj=1.6e5, ea=1e9,
+                             i_flap=0.005, i_lag=0.135, i_polar=0.14, omega=27.0, root="hingeless", elements=4)
+    with pytest.raises(CaseError, match="needs pitch links"):
+        check_rotor_case(params, load_case(hingeless))

@@ -92,14 +92,19 @@ def _pitch_links(source: Path, geometry: dict) -> tuple[RotorCase, PitchLinkGeom
     if not isinstance(name, str) or not name.strip():
         raise CaseError(source, "geometry.rotor_case", "must be the path of the rotor case (TOML) that states the pitch links", name)
     rotor_case = load_case(source.parent / name)
-    root = rotor_case.root
-    if rotor_case.rotor.root == "hingeless" or root.pitch_horn_arm_m == 0.0 or root.control_stiffness_Nm_per_rad <= 0.0:
-        raise CaseError(source, "geometry.rotor_case", f"{rotor_case.source} has no pitch link (pitch_horn_arm_m and "
-                        "control_stiffness_Nm_per_rad of an articulated root)", name)
     if rotor_case.rotor.blades != BLADES:
         raise CaseError(source, "geometry.rotor_case", f"the swashplate model is written for {BLADES} blades, "
                         f"{rotor_case.source} has {rotor_case.rotor.blades}", name)
-    return rotor_case, pitch_link_geometry(root, rotor_case.rotor.hinge_offset_m, rotor_case.source)
+    return rotor_case, _pitch_link_of(rotor_case)
+
+
+def _pitch_link_of(rotor_case: RotorCase) -> PitchLinkGeometry:
+    """The rotor case's pitch link; a CaseError on the rotor case if it has none."""
+    root = rotor_case.root
+    if rotor_case.rotor.root == "hingeless" or root.pitch_horn_arm_m == 0.0 or root.control_stiffness_Nm_per_rad <= 0.0:
+        raise CaseError(rotor_case.source, "root", "a rotor on the swashplate needs pitch links: an articulated root with "
+                        "pitch_horn_arm_m and control_stiffness_Nm_per_rad")
+    return pitch_link_geometry(root, rotor_case.rotor.hinge_offset_m, rotor_case.source)
 
 
 def _read_table(source: Path, document: dict, table: str, keys: tuple[str, ...]) -> dict[str, float]:
@@ -227,7 +232,7 @@ def check_rotor_case(params: SwashplateParameters, rotor_case: RotorCase) -> Non
         When ``rotor_case`` and the rotor case named by the swashplate file differ in the link's
         geometry, the control stiffness or the rotor speed (both files named).
     """
-    link = pitch_link_geometry(rotor_case.root, rotor_case.rotor.hinge_offset_m, rotor_case.source)
+    link = _pitch_link_of(rotor_case)
     stiffness = rotor_case.root.control_stiffness_Nm_per_rad / link.horn_arm_m**2
     for name, ours, theirs in (("pitch link", astuple(link), astuple(params.pitch_link)),
                                ("pitch-link stiffness [N/m]", (stiffness,), (params.pitch_link_stiffness_N_per_m,)),
