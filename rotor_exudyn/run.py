@@ -246,6 +246,7 @@ def summary(run: FlightRun, failure: str | None = None) -> dict:
         "periodic_change": solution.last_change,
         "estimated_error": solution.estimated_error if np.isfinite(solution.estimated_error) else None,
         "periodic_tolerance": run.settings.periodic_tolerance,
+        "error_tolerance": run.settings.error_tolerance,
         "damping": {"flap_ratio": damping.flap_ratio, "lag_ratio": damping.lag_ratio, "structural_ratio": damping.structural_ratio,
                     "structural_frequency_per_rev": damping.structural_frequency_per_rev},
         "root_angles_deg": {

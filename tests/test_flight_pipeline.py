@@ -4,6 +4,8 @@ remaining-error estimate, failures and interrupts, and the settling schedule.
 The toy formulation is a blade whose root pitch follows its controls through a known static gain
 and whose loads carry a transient that decays by a known factor rho per revolution.
 """
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -78,6 +80,19 @@ def test_the_march_reports_its_remaining_error_after_the_settling_phases():
     # the estimate is 4 times the last change, which is below the tolerance.
     assert solution.last_change < SETTINGS.periodic_tolerance
     assert solution.estimated_error == pytest.approx(4.0 * solution.last_change, rel=1e-6)
+
+
+def test_an_error_tolerance_keeps_the_march_going_until_the_estimate_is_below_it():
+    """rho = 0.9: the estimate is 9 times the last change, so the change test alone stops with an
+    estimated error near 9 x 2e-3; with error_tolerance 2e-3 the march goes on until the estimate,
+    exact for this geometric transient, is below it."""
+    plain = solve_flight(ToyBlade(rho=0.9), TARGET, SETTINGS)
+    assert plain.converged and plain.estimated_error > SETTINGS.periodic_tolerance
+    strict = solve_flight(ToyBlade(rho=0.9), TARGET, dataclasses.replace(SETTINGS, error_tolerance=2e-3))
+    assert strict.converged and strict.estimated_error < 2e-3
+    # the transient left, 100 rho^k N of the 1000 N group scale, is what the estimate says
+    assert strict.estimated_error == pytest.approx(0.1 * 0.9 ** strict.revolutions, rel=1e-6)
+    assert strict.revolutions > plain.revolutions
 
 
 def test_settling_damping_is_full_then_halved_then_off():

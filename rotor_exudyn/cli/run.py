@@ -34,18 +34,22 @@ def add_case_arguments(parser) -> None:
 
 
 def add_march_arguments(parser) -> None:
-    """--max-revolutions, --tolerance and --allow-thrust-mismatch (read back by ``march_settings``)."""
+    """--max-revolutions, --tolerance, --error-tolerance and --allow-thrust-mismatch (read back by ``march_settings``)."""
     defaults = FlightSettings()
     parser.add_argument("--max-revolutions", metavar="N", type=positive_int, default=defaults.max_revolutions,
                         help=f"revolution cap, >= 1 [{defaults.max_revolutions}]")
     parser.add_argument("--tolerance", metavar="TOL", type=positive_float, default=defaults.periodic_tolerance,
                         help=f"periodicity tolerance, > 0 [{defaults.periodic_tolerance:g}]")
+    parser.add_argument("--error-tolerance", metavar="TOL", type=positive_float, default=None,
+                        help="also wait until the estimated remaining error (summary.json estimated_error) is below TOL "
+                             "[not required]")
     parser.add_argument("--allow-thrust-mismatch", action="store_true",
                         help="accept airloads whose thrust differs from the flight's weight by more than 30 %% (recorded in summary.json)")
 
 
 def march_settings(args) -> FlightSettings:
-    return FlightSettings(max_revolutions=args.max_revolutions, periodic_tolerance=args.tolerance)
+    return FlightSettings(max_revolutions=args.max_revolutions, periodic_tolerance=args.tolerance,
+                          error_tolerance=args.error_tolerance)
 
 
 def add_cli(commands) -> None:

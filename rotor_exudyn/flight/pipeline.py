@@ -130,7 +130,8 @@ def solve_flight(formulation: Formulation, target: TrimTarget | None, settings: 
             if not trimmed and not ramping:
                 controls = controls + trim_step(formulation.trim_jacobian(loads[0]), error)
         converged = (schedule.phase == "nominal" and trimmed and change < settings.periodic_tolerance
-                     and revolution >= settings.min_revolutions)
+                     and revolution >= settings.min_revolutions
+                     and (settings.error_tolerance is None or monitor.estimated_error < settings.error_tolerance))
         if settings.progress:
             _print_progress(revolution, 360.0, schedule.phase, monitor, trim, start, newline=not sys.stderr.isatty())
         if converged:

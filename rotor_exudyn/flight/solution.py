@@ -21,6 +21,8 @@ class FlightSettings:
     min_revolutions : never converged before this many revolutions
     periodic_tolerance : largest group-scaled change of harmonics 0..``harmonics`` between two
         revolutions (``flight.periodicity``)
+    error_tolerance : if given, also wait until the estimated remaining error (same measure,
+        ``flight.periodicity.remaining_error``) is below it; None: stop on the change alone
     harmonics : harmonics compared by the periodicity test
     trim_tolerance_rad : largest root-pitch harmonic error of a trimmed solution
     ramp_revolutions : inputs ramp in smoothly over this many revolutions (no trim meanwhile)
@@ -34,6 +36,7 @@ class FlightSettings:
     max_revolutions: int = 40
     min_revolutions: int = 3
     periodic_tolerance: float = 2e-3
+    error_tolerance: float | None = None
     harmonics: int = 10
     trim_tolerance_rad: float = 0.05 * np.pi / 180.0
     ramp_revolutions: float = 1.0
