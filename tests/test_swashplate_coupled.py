@@ -221,3 +221,64 @@ def test_the_seven_dof_model_and_the_exudyn_rotor_need_the_same_servo_strokes(pe
     difference = np.degrees(seven_dof - run.solution.trim.achieved_rad)
     assert np.abs(difference).max() < 1.0
     assert np.abs(np.degrees(run.solution.trim.error_rad)).max() < 0.05
+
+
+def rigid_body_plate_frequencies(params, mass_kg: float, steps_per_rev: int = 720) -> np.ndarray:
+    """Free decay of a plate built from Exudyn rigid bodies instead of the 3-DOF equations: a
+    stationary ring (heave and tilt only) on three vertical servo springs, and on a bearing in it a
+    rotating ring held at Omega; the masses and tilt inertias split by ``rotating_mass_fraction``,
+    each ring a thin disk (polar inertia twice the diametral one). Frequencies [per rev] of heave and
+    the stationary ring's normal, matrix pencil, trapezoidal shift undone."""
+    fraction, inertia, omega = params.rotating_mass_fraction, params.tilt_inertia_kgm2(mass_kg), params.omega_rad_s
+    mbs = exu.SystemContainer().AddSystem()
+    ground = mbs.AddObject(eii.ObjectGround())
+    still = mbs.AddNode(eii.NodeRigidBodyEP(referenceCoordinates=[0.0] * 3 + [1.0, 0.0, 0.0, 0.0]))
+    spinning = mbs.AddNode(eii.NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6, initialVelocities=[0.0] * 5 + [omega]))
+    rings = [mbs.AddObject(eii.ObjectRigidBody(nodeNumber=node, mass=share * mass_kg,
+                                               inertia=[share * inertia, share * inertia, 2.0 * share * inertia, 0.0, 0.0, 0.0]))
+             for node, share in ((still, 1.0 - fraction), (spinning, fraction))]
+    frames = [mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=body)) for body in (ground, *rings)]
+    mbs.AddObject(eii.ObjectJointGeneric(markerNumbers=frames[:2], constrainedAxes=[1, 1, 0, 0, 0, 1]))   # heave, tilt
+    mbs.AddObject(eii.ObjectJointGeneric(markerNumbers=frames[1:], constrainedAxes=[1, 1, 1, 1, 1, 0]))   # the bearing
+    fixed = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=mbs.AddNode(eii.NodePointGround()), coordinate=0))
+    spin = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=spinning, coordinate=5))
+    mbs.AddObject(eii.ObjectConnectorCoordinate(markerNumbers=[fixed, spin], offset=omega, velocityLevel=True))
+    for azimuth, stiffness in zip(params.servo_azimuth_rad, params.servo_stiffness_N_per_m):
+        point = params.servo_radius_m * np.array([math.cos(azimuth), math.sin(azimuth), 0.0])
+        top = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=rings[0], localPosition=list(point)))
+        foot = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=ground, localPosition=list(point - [0.0, 0.0, 0.5])))
+        mbs.AddObject(eii.ObjectConnectorSpringDamper(markerNumbers=[foot, top], stiffness=stiffness, referenceLength=0.5))
+    mbs.SetNodeParameter(still, "initialCoordinates", [0.0, 0.0, 1e-5, 0.0, 0.0, 0.0, 0.0])
+    mbs.SetNodeParameter(still, "initialVelocities", [0.0, 0.0, 0.01, 0.0, 0.0, 0.0, 0.0])   # starts every mode
+    position, rotation = (mbs.AddSensor(eii.SensorNode(nodeNumber=still, outputVariableType=kind, storeInternal=True))
+                          for kind in (exu.OutputVariableType.Position, exu.OutputVariableType.RotationMatrix))
+    mbs.Assemble()
+    settings = exu.SimulationSettings()
+    settings.timeIntegration.numberOfSteps = 2 * steps_per_rev
+    settings.timeIntegration.endTime = 2 * 2.0 * math.pi / omega
+    settings.timeIntegration.generalizedAlpha.spectralRadius = 1.0
+    settings.timeIntegration.newton.relativeTolerance = 1e-7
+    settings.timeIntegration.verboseMode = 0
+    settings.solution.file.write = False
+    settings.solution.sensors.writePeriod = settings.timeIntegration.endTime / settings.timeIntegration.numberOfSteps
+    mbs.SolveDynamic(settings)
+    heave = mbs.GetSensorStoredData(position)
+    normal = mbs.GetSensorStoredData(rotation)[:, 1:].reshape(-1, 3, 3)[:, :, 2]
+    h = heave[1, 0] - heave[0, 0]
+    ringing = matrix_pencil_frequencies(np.vstack([heave[:, 3] - heave[:, 3].mean(), normal[:, 0], normal[:, 1]]), h, 6)
+    return 2.0 / h * np.tan(ringing * h / 2.0) / omega
+
+
+@pytest.mark.parametrize("mass_kg", [50.0, 75.0])
+def test_a_rigid_body_plate_rings_at_the_derived_gyroscopic_frequencies_not_the_papers(params, mass_kg):
+    """The 3-DOF model's rotation terms against Exudyn's own rigid-body dynamics of two rings: the
+    derived gyroscopic form agrees to the step error left after the trapezoidal correction (finite
+    rotations and the index-3 bearing: 1.8e-6 at 720 steps per revolution, 1.2e-7 at 4000, measured);
+    the paper's form (I Omega^2 added to the tilt stiffness) is 0.4 % (50 kg) and 0.6 % (75 kg) off the first
+    frequency, a thousand times the tolerance."""
+    undamped = dataclasses.replace(params, servo_damping_Ns_per_m=(0.0, 0.0, 0.0))
+    rigid = rigid_body_plate_frequencies(undamped, mass_kg)
+    derived = sp.natural_frequencies_per_rev(sp.build_dynamics(undamped, mass_kg, sp.RotationTerms.GYROSCOPIC))
+    paper = sp.natural_frequencies_per_rev(sp.build_dynamics(undamped, mass_kg, sp.RotationTerms.PAPER))
+    np.testing.assert_allclose(rigid, derived, rtol=3e-6)
+    assert np.abs(rigid / paper - 1.0).max() > 3e-3
