@@ -487,9 +487,8 @@ def test_the_multibody_blade_builds_the_pitch_link_the_swashplate_model_reads(pa
 
 
 def _rotor_case_with(tmp_path, **root_keys):
-    """A copy of the bundled rotor case with some [root] keys replaced."""
+    """A copy of the bundled rotor case with some [root] keys replaced; returns its path."""
     import shutil
-    from rotor_exudyn.inputs import load_case
 
     source = sp.DEFAULT_PARAMETERS.parent
     shutil.copy(source / "blade_properties.csv", tmp_path / "blade_properties.csv")
@@ -497,13 +496,15 @@ def _rotor_case_with(tmp_path, **root_keys):
     for key, value in root_keys.items():
         lines = [f"{key} = {value}" if line.split("=")[0].strip() == key else line for line in lines]
     (tmp_path / "blade.toml").write_text("\n".join(lines) + "\n")
-    return tmp_path / "blade.toml", load_case
+    return tmp_path / "blade.toml"
 
 
 def test_a_rotor_case_stating_another_pitch_link_than_the_swashplate_file_is_rejected(params, tmp_path):
     from rotor_exudyn.inputs.swashplate import check_rotor_case
 
-    path, load_case = _rotor_case_with(tmp_path, pitch_link_foot_radius_m=0.40)
+    from rotor_exudyn.inputs import load_case
+
+    path = _rotor_case_with(tmp_path, pitch_link_foot_radius_m=0.40)
     with pytest.raises(CaseError, match="state the pitch links once") as error:
         check_rotor_case(params, load_case(path))
     assert str(params.rotor_case_source) in str(error.value) and "blade.toml" in str(error.value)
@@ -516,7 +517,9 @@ def test_a_pitch_link_too_short_for_its_foot_is_rejected(tmp_path, length_m, pro
     swashplate model takes the link load as vertical, allowed up to 10 deg), a 0.06 m one cannot reach."""
     from rotor_exudyn.multibody.rotor import build_rotor
 
-    path, load_case = _rotor_case_with(tmp_path, pitch_link_length_m=length_m)
+    from rotor_exudyn.inputs import load_case
+
+    path = _rotor_case_with(tmp_path, pitch_link_length_m=length_m)
     with pytest.raises(CaseError, match=problem):
         build_rotor(load_case(path), blades=1)
     text = sp.DEFAULT_PARAMETERS.read_text().replace('rotor_case = "blade.toml"', f'rotor_case = "{path}"')

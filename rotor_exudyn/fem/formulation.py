@@ -204,7 +204,7 @@ class FemFormulation:
                  solver: FemSolverSettings = FemSolverSettings()):
         if case.rotor.omega_rad_s <= 0.0:
             raise ValueError("the periodic march needs a rotating rotor (omega_rad_s > 0)")
-        if case.root.control_stiffness_Nm_per_rad <= 0.0 or case.root.pitch_horn_arm_m == 0.0:
+        if not case.root.states_pitch_link:
             raise ValueError(f"{case.source}: the FEM flight imposes the controls through the root torsion spring: "
                              "[root] needs control_stiffness_Nm_per_rad > 0 and a pitch_horn_arm_m")
         if case.rotor.root != "articulated" and (damping.flap_ratio > 0.0 or damping.lag_ratio > 0.0):

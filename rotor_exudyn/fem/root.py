@@ -114,6 +114,6 @@ def root_conditions(mesh: BladeMesh, kind: str, hardware: RootHardware) -> RootC
 
 
 def _link_vertical_share(mesh: BladeMesh, hardware: RootHardware) -> float:
-    if hardware.pitch_horn_arm_m == 0.0 or hardware.control_stiffness_Nm_per_rad <= 0.0:
+    if not hardware.states_pitch_link:
         return 1.0
     return pitch_link_geometry(hardware, float(mesh.node_x_m[0])).vertical_share

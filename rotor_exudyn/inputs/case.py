@@ -135,6 +135,11 @@ class RootHardware:
     lag_damper_hub_point_m: tuple[float, float, float] | None = None
     lag_damper_blade_radius_m: float | None = None
 
+    @property
+    def states_pitch_link(self) -> bool:
+        """A horn arm and a control stiffness: the controls act through a pitch link."""
+        return self.pitch_horn_arm_m != 0.0 and self.control_stiffness_Nm_per_rad > 0.0
+
 
 @dataclass(frozen=True)
 class TipSweep:
@@ -164,6 +169,11 @@ class RotorCase:
     blade: BladeSpec
     root: RootHardware = RootHardware()
     tip: TipSweep = TipSweep()
+
+    @property
+    def has_pitch_link(self) -> bool:
+        """An articulated root whose hardware states a pitch link (the multibody model builds it)."""
+        return self.rotor.root == "articulated" and self.root.states_pitch_link
 
 
 def load_case(path: str | Path) -> RotorCase:

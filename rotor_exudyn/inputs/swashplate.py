@@ -100,11 +100,10 @@ def _pitch_links(source: Path, geometry: dict) -> tuple[RotorCase, PitchLinkGeom
 
 def _pitch_link_of(rotor_case: RotorCase) -> PitchLinkGeometry:
     """The rotor case's pitch link; a CaseError on the rotor case if it has none."""
-    root = rotor_case.root
-    if rotor_case.rotor.root == "hingeless" or root.pitch_horn_arm_m == 0.0 or root.control_stiffness_Nm_per_rad <= 0.0:
+    if not rotor_case.has_pitch_link:
         raise CaseError(rotor_case.source, "root", "a rotor on the swashplate needs pitch links: an articulated root with "
                         "pitch_horn_arm_m and control_stiffness_Nm_per_rad")
-    return pitch_link_geometry(root, rotor_case.rotor.hinge_offset_m, rotor_case.source)
+    return pitch_link_geometry(rotor_case.root, rotor_case.rotor.hinge_offset_m, rotor_case.source)
 
 
 def _read_table(source: Path, document: dict, table: str, keys: tuple[str, ...]) -> dict[str, float]:
@@ -233,9 +232,9 @@ def check_rotor_case(params: SwashplateParameters, rotor_case: RotorCase) -> Non
         geometry, the control stiffness or the rotor speed (both files named).
     """
     link = _pitch_link_of(rotor_case)
-    stiffness = rotor_case.root.control_stiffness_Nm_per_rad / link.horn_arm_m**2
     for name, ours, theirs in (("pitch link", astuple(link), astuple(params.pitch_link)),
-                               ("pitch-link stiffness [N/m]", (stiffness,), (params.pitch_link_stiffness_N_per_m,)),
+                               ("control stiffness [N m/rad]", (rotor_case.root.control_stiffness_Nm_per_rad,),
+                                (params.root_spring_Nm_per_rad,)),
                                ("rotor speed [rad/s]", (rotor_case.rotor.omega_rad_s,), (params.omega_rad_s,))):
         if not np.allclose(ours, theirs, rtol=1e-9, atol=0.0):
             raise CaseError(rotor_case.source, "root", f"its {name} {ours} differs from {theirs} of {params.rotor_case_source}, "

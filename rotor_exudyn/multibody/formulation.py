@@ -19,15 +19,15 @@ import numpy as np
 import exudyn as exu
 
 from rotor_exudyn.analysis.blade_loads import BladeLoads
+from rotor_exudyn.analysis.servo_loads import ServoLoads
 from rotor_exudyn.flight.solution import FlightSettings, FormulationFailure
 from rotor_exudyn.flight.trim import TrimTarget, pitch_link_first_guess, pitch_link_trim_jacobian
 from rotor_exudyn.multibody.blade import blade_geometry
-from rotor_exudyn.swashplate.dynamics import servo_loads_from_motion
-from rotor_exudyn.swashplate.seven_dof import build_coupled_model, servo_pitch_jacobian
-from rotor_exudyn.analysis.servo_loads import ServoLoads
 from rotor_exudyn.multibody.loads import BladeInputs, ServoControl, make_pre_step, nodal_load_map
 from rotor_exudyn.multibody.outputs import interpolation_matrix, root_angles, station_moments
 from rotor_exudyn.multibody.rotor import RotorModel, precone_rotation, stiffness_damping_factor
+from rotor_exudyn.swashplate.dynamics import servo_loads_from_motion
+from rotor_exudyn.swashplate.seven_dof import build_coupled_model, servo_pitch_jacobian
 
 
 @dataclass(frozen=True)

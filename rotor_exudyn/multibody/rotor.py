@@ -353,7 +353,7 @@ def _add_pitch_link(mbs, case, hub_body, root_node, to_R, geometry_B, on_plate: 
     """Horn point on the blade root, pitch link to its foot (``swashplate.geometry``), displaced along hub z:
     by a prescribed height, or (``on_plate``) by the swashplate, which then adds the height constraint."""
     root = case.root
-    if case.rotor.root == "hingeless" or root.pitch_horn_arm_m == 0.0 or root.control_stiffness_Nm_per_rad <= 0.0:
+    if not case.has_pitch_link:
         return None, None, None, 0.0, 0.0, None
     arm = root.pitch_horn_arm_m
     # Without a horn radius the horn sits at the hinge radius (the pitch bearing), not at r = 0.

@@ -77,7 +77,7 @@ class SwashplateHandles:
         return [float(v) for v in self.dynamics.servo_rows.T @ (self.dynamics.servo_stiffness_N_per_m * y)]
 
     def link_rows(self, t: float, omega_rad_s: float) -> list[np.ndarray]:
-        """-g(psi_k(t) + phi, r) of every blade's link foot, as the constraint's 1 x 3 scaling."""
+        """g(psi_k(t) + phi, r) of every blade's link foot, as the constraint's 1 x 3 scaling of the plate."""
         p = self.coupling.params
         azimuths = omega_rad_s * t + np.asarray(self.blade_azimuths_rad) + p.pitch_link_phase_rad
         return [row[None, :] for row in disk_rows(azimuths, p.pitch_link_radius_m)]
