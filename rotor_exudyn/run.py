@@ -9,7 +9,7 @@ UH-60A: the files given are the files used.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -23,6 +23,7 @@ from rotor_exudyn.flight import (
     flight_airloads, solve_flight,
 )
 from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
+from rotor_exudyn.flight.newton_picard import NewtonPicard
 from rotor_exudyn.inputs import CaseError, RotorCase, load_case
 from rotor_exudyn.multibody.formulation import MultibodyFormulation
 from rotor_exudyn.analysis.servo_loads import SERVOS, ServoLoads, write_servo_loads
@@ -41,6 +42,8 @@ CONSISTENCY_RTOL = 1e-3
 # weight differ in flight by the fuselage download, the disc tilt and the measurement (a few to
 # about 15 %); a unit slip (kN/m under N/m headers) is a factor of 1000.
 THRUST_WEIGHT_MARGIN = 0.3
+# Floquet multipliers of the modal FEM reported in summary.json for a Newton-Picard run.
+NEWTON_PICARD_REPORTED = 8
 
 
 @dataclass(frozen=True)
@@ -68,6 +71,7 @@ class FlightRun:
     thrust: ThrustCheck
     swashplate: SwashplateCoupling | None = None   # the plate the pitch links ride on, if any
     servo_loads: ServoLoads | None = None          # its servo loads in the last revolution
+    multipliers: np.ndarray | None = None          # Newton-Picard: the modal FEM's Floquet multipliers, largest first
 
 
 class FlightRunError(RuntimeError):
@@ -112,12 +116,15 @@ def run_flight(rotor_case: RotorCase | str | Path, flight: FlightCase | str | Pa
     model = build_formulation(formulation, rotor_case, flight, settings, blades, swashplate)
     target = TrimTarget.from_controls(flight.spec.controls)
 
+    accelerator = None if settings.periodic_method == "march" else newton_picard(model, rotor_case, flight, settings, target)
+
     def finished(solution: FlightSolution) -> FlightRun:
         servo = getattr(model, "last_servo_loads", None)
-        return FlightRun(rotor_case, flight, settings, solution, thrust, swashplate, servo)
+        multipliers = None if accelerator is None else accelerator.multipliers
+        return FlightRun(rotor_case, flight, settings, solution, thrust, swashplate, servo, multipliers)
 
     try:
-        solution = solve_flight(model, target, settings, inputs_info(flight))
+        solution = solve_flight(model, target, settings, inputs_info(flight), accelerator)
     except FlightSolutionError as error:
         partial = None if error.partial is None else finished(error.partial)
         kind = FlightRunInterrupted if isinstance(error, FlightInterrupted) else FlightRunError
@@ -164,6 +171,17 @@ def _build(name: str, rotor_case: RotorCase, flight: FlightCase, settings: Fligh
     control = PitchLinkControl() if swashplate is None else ServoControl()
     inputs = BladeInputs(control=control, damper_force_N=damper_force(flight), airloads=flight_airloads(flight))
     return MultibodyFormulation(model, inputs, settings)
+
+
+def newton_picard(model, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings, target: TrimTarget) -> NewtonPicard:
+    """The Newton-Picard corrector of a single multibody blade, with the modal FEM's one-revolution
+    map of the same blade and flight."""
+    if not isinstance(model, MultibodyFormulation) or len(model.model.blades) != 1 or model.model.swashplate is not None:
+        raise ValueError("--periodic newton-picard is for the single multibody blade on prescribed controls "
+                         "(formulation multibody, one blade, no swashplate)")
+    fem = FemFormulation(rotor_case, FemInputs(airloads=flight_airloads(flight), damper_force_N=damper_force(flight)),
+                         flight.spec.damping, replace(settings, progress=False), FemSolverSettings(modes=MODAL_MODES))
+    return NewtonPicard(model, fem.revolution_map(target))
 
 
 def check_consistent(rotor_case: RotorCase, flight: FlightCase) -> None:
@@ -247,6 +265,7 @@ def summary(run: FlightRun, failure: str | None = None) -> dict:
         "estimated_error": solution.estimated_error if np.isfinite(solution.estimated_error) else None,
         "periodic_tolerance": run.settings.periodic_tolerance,
         "error_tolerance": run.settings.error_tolerance,
+        "periodic_method": run.settings.periodic_method,
         "damping": {"flap_ratio": damping.flap_ratio, "lag_ratio": damping.lag_ratio, "structural_ratio": damping.structural_ratio,
                     "structural_frequency_per_rev": damping.structural_frequency_per_rev},
         "root_angles_deg": {
@@ -267,6 +286,11 @@ def summary(run: FlightRun, failure: str | None = None) -> dict:
         data["swashplate"] = swashplate_summary(run)
     if run.servo_loads is not None:
         data["servo_loads_N"] = run.servo_loads.summary()
+    if run.multipliers is not None:
+        # One of each complex pair, largest first: what the correction solved for and what it left to the march.
+        pairs = [m for m in run.multipliers if m.imag >= 0.0][:NEWTON_PICARD_REPORTED]
+        data["newton_picard_multipliers"] = [{"magnitude": float(abs(m)), "cycles_per_rev": float(np.angle(m) / (2.0 * np.pi))}
+                                             for m in pairs]
     if failure is not None:
         data["failure"] = failure
     if solution.trim is not None:

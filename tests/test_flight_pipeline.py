@@ -12,6 +12,7 @@ import pytest
 from rotor_exudyn.analysis.blade_loads import BladeLoads
 from rotor_exudyn.flight import FlightInterrupted, FlightSettings, FlightSolutionError, FormulationFailure, TrimTarget, solve_flight
 from rotor_exudyn.flight.periodicity import contraction, remaining_error
+from rotor_exudyn.flight.trim import pitch_harmonics
 
 STEPS = 72
 PSI = 2.0 * np.pi * np.arange(STEPS) / STEPS
@@ -116,3 +117,32 @@ def test_an_interrupt_carries_the_last_complete_revolution():
     with pytest.raises(FlightInterrupted, match="interrupted in revolution 3; last complete revolution 2") as error:
         solve_flight(ToyBlade(interrupt_at=3), TARGET, SETTINGS)
     assert error.value.partial.revolutions == 2
+
+
+class ToyAccelerator:
+    """Records when it is called; its control step is the trim error through the toy's gain."""
+
+    settling_revolutions = 3
+
+    def __init__(self, blade):
+        self.blade, self.begun, self.finished = blade, [], []
+
+    def begin_revolution(self):
+        self.begun.append(self.blade.revolution + 1)
+
+    def finish_revolution(self, loads, target, trim_jacobian):
+        self.finished.append(self.blade.revolution)
+        error = target.as_array() - pitch_harmonics(loads.root_pitch_rad)
+        return dataclasses.make_dataclass("Step", ["control_step"])(np.linalg.solve(trim_jacobian, error))
+
+
+def test_an_accelerator_settles_then_corrects_every_revolution_at_nominal_damping():
+    blade = ToyBlade()
+    accelerator = ToyAccelerator(blade)
+    solution = solve_flight(blade, TARGET, SETTINGS, accelerator=accelerator)
+    settle = accelerator.settling_revolutions
+    assert blade.settling == [SETTINGS.settling_damping_ratio] * settle + [None] * (solution.revolutions - settle)
+    nominal = list(range(settle + 1, solution.revolutions + 1))
+    assert accelerator.begun == nominal and accelerator.finished == nominal
+    assert solution.converged
+    np.testing.assert_allclose(solution.trim.error_rad, 0.0, atol=1e-12)

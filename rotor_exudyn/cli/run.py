@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 from rotor_exudyn.atomic import atomic_folder, write_text_atomic
@@ -17,6 +18,7 @@ from rotor_exudyn.cli.common import (
     positive_float, positive_int,
 )
 from rotor_exudyn.flight import FlightSettings
+from rotor_exudyn.flight.solution import PERIODIC_METHODS
 from rotor_exudyn.inputs.swashplate import load_parameters
 from rotor_exudyn.multibody.swashplate import SwashplateCoupling
 from rotor_exudyn.run import FORMULATIONS, FlightRun, FlightRunError, FlightRunInterrupted, run_flight, summary, write_run
@@ -59,6 +61,10 @@ def add_cli(commands) -> None:
     run.add_argument("--out", metavar="DIR", type=Path, default=Path("results/uh60a_c8534"), help="output folder, replaced whole [results/uh60a_c8534]")
     run.add_argument("--json", metavar="PATH", type=Path, help="also write the JSON summary here [OUT/summary.json only]")
     add_march_arguments(run)
+    run.add_argument("--periodic", choices=PERIODIC_METHODS, default="march",
+                     help="how the periodic state is found: march (settle, then march until periodic) or newton-picard "
+                          "(corrections from the modal FEM's one-revolution map; one multibody blade; "
+                          "docs/periodic_solution.md) [march]")
     plate = run.add_argument_group("swashplate", "the four-blade rotor on the swashplate-servo subsystem (multibody only)")
     plate.add_argument("--swashplate", action="store_true",
                        help="put every blade's pitch link on the swashplate, trimmed by the three servo extensions; adds "
@@ -74,8 +80,11 @@ def _run(args) -> int:
     check_output_dir(args.out)
     if args.json is not None:
         check_output_file(args.json, "--json")
-    settings = march_settings(args)
+    settings = replace(march_settings(args), periodic_method=args.periodic)
     coupling = _swashplate(args)
+    if args.periodic == "newton-picard" and (args.formulation != "multibody" or coupling is not None):
+        raise UsageError("--periodic newton-picard is for the single multibody blade: not with "
+                         + ("--swashplate" if coupling is not None else f"--formulation {args.formulation}"))
     try:
         run = run_flight(args.blade, args.case, args.formulation, settings, check_thrust_weight=not args.allow_thrust_mismatch,
                          swashplate=coupling)

@@ -46,6 +46,7 @@ from rotor_exudyn.fem.integrate import FullSystem, HhtStepper, IntegrationError
 from rotor_exudyn.fem.loads import concentrated_load, pitch_link_load_N, sectional_loads
 from rotor_exudyn.fem.mesh import FIELD, sweep_offset_m
 from rotor_exudyn.fem.model import FemModel, build_model
+from rotor_exudyn.fem.modes import linearise
 from rotor_exudyn.fem.reduction import ModalModel, modal_model
 from rotor_exudyn.fem.static import SteadyState, steady_state
 from rotor_exudyn.flight.damping import distributed_dampers, rigid_hinge_modes
@@ -181,13 +182,40 @@ class HarmonicBalanceResult:
 
     loads : BladeLoads of the periodic response; controls : trimmed control angles (3,) [rad];
     iterations : fixed-point passes; change : last relative change of the modal coordinates;
-    wall_s : wall time [s]
+    wall_s : wall time [s]; eta_at_zero, eta_dot_at_zero : (n,) the modal state at psi = 0
     """
 
     loads: BladeLoads
     controls: np.ndarray
     iterations: int
     change: float
+    wall_s: float
+    eta_at_zero: np.ndarray
+    eta_dot_at_zero: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class RevolutionMap:
+    """The modal FEM's one-revolution map z(0) -> z(T), z = (eta, eta_dot) at psi = 0, linearised
+    by central differences about its trimmed periodic state (``FemFormulation.revolution_map``).
+
+    Fields
+    ------
+    monodromy : (2n, 2n) dz(T) / dz(0); its eigenvalues are the Floquet multipliers
+    control : (2n, 3) dz(T) / d(theta_0, theta_1c, theta_1s) of the control angles [1/rad]
+    pitch_state : (3, 2n) d(root-pitch harmonics of the revolution) / dz(0)
+    pitch_control : (3, 3) d(root-pitch harmonics) / d(control angles)
+    basis : (N, n) mass-normalised modal basis; mass : (N, N) mass matrix, so that a change of the
+        full DOF vector dq has the modal coordinates basis^T mass dq
+    wall_s : wall time, harmonic balance included [s]
+    """
+
+    monodromy: np.ndarray
+    control: np.ndarray
+    pitch_state: np.ndarray
+    pitch_control: np.ndarray
+    basis: np.ndarray
+    mass: np.ndarray
     wall_s: float
 
 
@@ -474,7 +502,42 @@ class FemFormulation:
         rates = np.fft.irfft(np.pad(1j * w[:, None] * coefficients, ((0, steps // 2 - harmonics), (0, 0))), n=steps, axis=0)
         q, q_dot = system.to_physical(eta), system.rates_to_physical(rates)
         loads = self._loads_on_grid(q, q_dot, self._periodic_control(psi))
-        return HarmonicBalanceResult(loads, self._controls.copy(), iteration, change, time.perf_counter() - start)
+        return HarmonicBalanceResult(loads, self._controls.copy(), iteration, change, time.perf_counter() - start,
+                                     eta[0].copy(), rates[0].copy())
+
+    def revolution_map(self, target: TrimTarget, relative_step: float = 1e-3, control_step_rad: float = 1e-4) -> RevolutionMap:
+        """The one-revolution map about the trimmed periodic state of the harmonic balance.
+
+        Each coordinate of z is moved by ``relative_step`` of its size (at least of the largest
+        coordinate of its half, eta or eta_dot, so that a small one is not moved by round-off),
+        each control by ``control_step_rad``; one HHT revolution from each state, after the ramp.
+        """
+        start = time.perf_counter()
+        periodic = self.harmonic_balance(target)
+        z_0 = np.concatenate([periodic.eta_at_zero, periodic.eta_dot_at_zero])
+        n = periodic.eta_at_zero.size
+        t_0 = self.period_s * np.ceil(self.settings.ramp_revolutions)
+
+        def revolution(z, controls):
+            self._stepper.restart(t_0, z[:n], z[n:])
+            loads = self.advance_revolution(controls, None)[0]
+            return np.concatenate([self._stepper.y, self._stepper.v]), pitch_harmonics(loads.root_pitch_rad)
+
+        def central(moves, inputs):
+            columns = [(revolution(*inputs(+move)), revolution(*inputs(-move))) for move in moves]
+            sizes = [2.0 * np.abs(move).max() for move in moves]
+            end = np.column_stack([(plus[0] - minus[0]) / size for (plus, minus), size in zip(columns, sizes)])
+            pitch = np.column_stack([(plus[1] - minus[1]) / size for (plus, minus), size in zip(columns, sizes)])
+            return end, pitch
+
+        floor = np.concatenate([np.full(n, np.abs(z_0[:n]).max()), np.full(n, np.abs(z_0[n:]).max())])
+        steps = relative_step * np.maximum(np.abs(z_0), 1e-3 * floor)
+        controls = periodic.controls
+        monodromy, pitch_state = central(np.diag(steps), lambda move: (z_0 + move, controls))
+        control, pitch_control = central(control_step_rad * np.eye(3), lambda move: (z_0, controls + move))
+        system = self._modal
+        mass = linearise(self.model, self.steady).mass
+        return RevolutionMap(monodromy, control, pitch_state, pitch_control, system.basis, mass, time.perf_counter() - start)
 
     def _periodic_control(self, psi: np.ndarray) -> np.ndarray:
         theta_0, theta_1c, theta_1s = self._controls

@@ -216,6 +216,16 @@ class HhtStepper:
         self._inverse = None
         self._contraction = None
 
+    def restart(self, t: float, y: np.ndarray, v: np.ndarray) -> None:
+        """Continue from the state (y, v) at time t, with the acceleration of the equation of
+        motion there, M a = f - F (for the modal system; on the full FEM that brings back the
+        stiff axial content ``refresh`` explains)."""
+        self.t, self.y, self.v = t, np.array(y, dtype=float), np.array(v, dtype=float)
+        self.imbalance = self.system.force(self.y, self.v) - self.load_fn(t, self.y)
+        self.a = scipy.linalg.solve(self.mass, -self.imbalance, assume_a="sym")
+        self._trend = []
+        self.refresh()
+
     def step(self, h: float) -> int:
         """Advance by h [s]; returns the Newton corrections taken.
 

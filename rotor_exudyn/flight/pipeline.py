@@ -76,10 +76,27 @@ class _Schedule:
     phase_start: int = 0
 
 
+class PeriodicAccelerator(Protocol):
+    """Corrections of the formulation's state towards its periodic state between revolutions at
+    the rotor's own damping (``flight.newton_picard.NewtonPicard``). It takes over the trim there:
+    ``finish_revolution`` returns a step whose ``control_step`` the pipeline applies."""
+
+    settling_revolutions: int
+
+    def begin_revolution(self) -> None: ...
+
+    def finish_revolution(self, loads: BladeLoads, target: TrimTarget, trim_jacobian: np.ndarray): ...
+
+
 def solve_flight(formulation: Formulation, target: TrimTarget | None, settings: FlightSettings = FlightSettings(),
-                 inputs: FlightInputsInfo = FlightInputsInfo("not stated", False)) -> FlightSolution:
+                 inputs: FlightInputsInfo = FlightInputsInfo("not stated", False),
+                 accelerator: PeriodicAccelerator | None = None) -> FlightSolution:
     """March ``formulation`` until its loads are periodic and its root pitch meets ``target``
     (``target`` None: controls held at zero, no trim).
+
+    With ``accelerator`` the march settles for ``accelerator.settling_revolutions`` revolutions,
+    then runs at the rotor's own damping (no ramp of the settling damping) and the accelerator
+    corrects the state and steps the controls after every revolution.
 
     Raises
     ------
@@ -107,8 +124,13 @@ def solve_flight(formulation: Formulation, target: TrimTarget | None, settings: 
             provenance=inputs.provenance, synthetic_inputs=inputs.synthetic,
         )
 
+    if accelerator is not None and target is None:
+        raise ValueError("the periodic accelerator trims: it needs a root-pitch target")
     for next_revolution in range(1, settings.max_revolutions + 1):
         on_azimuth = _live_progress(next_revolution, schedule, monitor, trim, start) if live else None
+        accelerating = accelerator is not None and schedule.phase == "nominal"
+        if accelerating:
+            accelerator.begin_revolution()
         try:
             loads = formulation.advance_revolution(controls, settling, on_azimuth)
         except FormulationFailure as failure:
@@ -119,7 +141,10 @@ def solve_flight(formulation: Formulation, target: TrimTarget | None, settings: 
             raise FlightInterrupted(f"interrupted in revolution {next_revolution}; last complete revolution {revolution}",
                                     solution() if last is not None else None) from None
         revolution, last = next_revolution, loads
-        settling = _advance_schedule(schedule, revolution, trimmed, settling, settings, monitor)
+        if accelerator is None:
+            settling = _advance_schedule(schedule, revolution, trimmed, settling, settings, monitor)
+        else:
+            settling = _accelerated_schedule(schedule, revolution, accelerator.settling_revolutions, settings, monitor)
         change = monitor.update(loads[0])
         if target is not None:
             achieved = pitch_harmonics(loads[0].root_pitch_rad)
@@ -127,7 +152,9 @@ def solve_flight(formulation: Formulation, target: TrimTarget | None, settings: 
             trimmed = bool(np.all(np.abs(error) < settings.trim_tolerance_rad))
             ramping = revolution < settings.ramp_revolutions   # the controls were not yet at full value
             trim = TrimResult(target, achieved, error, controls.copy(), formulation.control_unit)
-            if not trimmed and not ramping:
+            if accelerating:
+                controls = controls + accelerator.finish_revolution(loads[0], target, formulation.trim_jacobian(loads[0])).control_step
+            elif not trimmed and not ramping:
                 controls = controls + trim_step(formulation.trim_jacobian(loads[0]), error)
         converged = (schedule.phase == "nominal" and trimmed and change < settings.periodic_tolerance
                      and revolution >= settings.min_revolutions
@@ -155,6 +182,16 @@ def _advance_schedule(schedule: _Schedule, revolution: int, trimmed: bool, settl
         monitor.restart()   # the damping changed: the previous revolution is not comparable
         return None
     return settling
+
+
+def _accelerated_schedule(schedule: _Schedule, revolution: int, settling_revolutions: int, settings: FlightSettings,
+                          monitor: PeriodicityMonitor) -> float | None:
+    """Settling damping for ``settling_revolutions``, then the rotor's own (the accelerator takes
+    the transient that the switch starts)."""
+    if schedule.phase == "settle" and revolution >= settling_revolutions:
+        schedule.phase, schedule.phase_start = "nominal", revolution
+        monitor.restart()
+    return None if schedule.phase == "nominal" else settings.settling_damping_ratio
 
 
 def _live_progress(revolution, schedule, monitor, trim, start):

@@ -10,6 +10,9 @@ from rotor_exudyn.flight.stations import DEFAULT_STATIONS_R_OVER_R
 from rotor_exudyn.flight.trim import TrimTarget
 
 
+PERIODIC_METHODS = ("march", "newton-picard")
+
+
 @dataclass(frozen=True)
 class FlightSettings:
     """How a flight is marched to its periodic, trimmed state (SI; angles in rad).
@@ -30,6 +33,9 @@ class FlightSettings:
     settling_damping_ratio : the extra damping while settling (fraction of critical)
     stations_r_over_R : output stations
     progress : print progress to stderr
+    periodic_method : "march" (settle, ramp the settling damping out, march until periodic) or
+        "newton-picard" (settle, then correct the state towards the periodic one after every
+        revolution, ``flight.newton_picard``; the single multibody blade only)
     """
 
     steps_per_rev: int = 360
@@ -44,6 +50,11 @@ class FlightSettings:
     settling_damping_ratio: float = 0.9
     stations_r_over_R: tuple[float, ...] = DEFAULT_STATIONS_R_OVER_R
     progress: bool = True
+    periodic_method: str = "march"
+
+    def __post_init__(self):
+        if self.periodic_method not in PERIODIC_METHODS:
+            raise ValueError(f"unknown periodic method {self.periodic_method!r}: one of {', '.join(PERIODIC_METHODS)}")
 
 
 @dataclass(frozen=True)

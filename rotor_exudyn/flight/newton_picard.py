@@ -1,0 +1,154 @@
+"""Periodic solution of the multibody blade by Newton-Picard, with the modal FEM's one-revolution map.
+
+With prescribed airloads the blade has no aerodynamic damping: its lag mode loses only 9 % a
+revolution (Floquet multiplier 0.91), and a march needs some 30 revolutions to become periodic.
+Newton-Picard (Lust et al. 1998) solves for the periodic state in the few slowly decaying
+directions and leaves the rest to the march. Here the Jacobian comes from another model of the
+same blade: the modal FEM (``fem.formulation.RevolutionMap``), whose one-revolution map costs a few
+seconds to difference. The two models share their beam nodes, so a multibody change of state is
+read as FEM degrees of freedom and projected on the FEM's modes.
+
+After every revolution at the rotor's own damping, with z = (eta, eta_dot) the modal coordinates
+and r = z(T) - z(0) their change over the revolution:
+
+    z* - z(0) = (I - A)^-1 r        in the span of A's eigenvectors with |mu| > ``SLOW_MULTIPLIER``,
+
+the trim steps the controls on the root pitch *predicted* for z* (the measured pitch of a
+transient revolution is not the periodic one), the fixed point moves by (I - A)^-1 B times that
+control step, and the difference between the fixed point and the present state is written into the
+blade (``multibody.state``). Before, ``SETTLING_REVOLUTIONS`` revolutions with the settling damping
+take down the start-up, which is too large for a linear map.
+
+Sections turn about their own axis: a node's small rotation is dphi e_1 + (0, -dw', dv') in the
+hub frame, with e_1 the deformed section axis (reading it about the hub's x axis instead mixes the
+pitch into the flap slope: with 18 deg of pitch and 7 deg of lag a factor 2 on the tip flap
+displacement).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from rotor_exudyn.analysis.blade_loads import BladeLoads
+from rotor_exudyn.fem.formulation import RevolutionMap
+from rotor_exudyn.fem.mesh import DOFS_PER_NODE, INTERNAL_PER_ELEMENT, NODE_DOFS
+from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
+from rotor_exudyn.multibody.state import NodeStates, node_change, read_node_states, write_node_rotations
+
+# Multipliers above this are solved for; the rest decay in the march (measured on 8534: 0.85 or
+# 0.7 leave modes of 0.69-0.78 that converge far slower; 0.3 or all 24 directions do not do better).
+SLOW_MULTIPLIER = 0.5
+# Revolutions of settling damping before the first correction (2 converges no faster, measured).
+SETTLING_REVOLUTIONS = 3
+
+_U, _V, _V_SLOPE, _W, _W_SLOPE, _PHI = (NODE_DOFS.index(name) for name in ("u", "v", "v_slope", "w", "w_slope", "phi"))
+
+
+def fem_rotations(turns_rad: np.ndarray, axes: np.ndarray) -> np.ndarray:
+    """(dphi, -dw', dv') (n, 3) of small hub-frame node rotations about sections with ``axes`` (module doc)."""
+    phi = turns_rad[:, 0] / axes[:, 0]
+    return np.column_stack([phi, turns_rad[:, 1] - phi * axes[:, 1], turns_rad[:, 2] - phi * axes[:, 2]])
+
+
+def hub_rotations(fem_rotation: np.ndarray, axes: np.ndarray) -> np.ndarray:
+    """The inverse of ``fem_rotations``: hub-frame rotation vectors from (dphi, -dw', dv')."""
+    slopes = np.column_stack([np.zeros(len(axes)), fem_rotation[:, 1], fem_rotation[:, 2]])
+    return fem_rotation[:, :1] * axes + slopes
+
+
+def fem_dofs(dof_count: int, displacements_m: np.ndarray, fem_rotation: np.ndarray) -> np.ndarray:
+    """The FEM DOF vector (N,) of node displacements (n, 3) and (dphi, -dw', dv') (n, 3); the
+    element-internal DOFs (phi at mid-element, u at the thirds) interpolated linearly."""
+    n = displacements_m.shape[0]
+    x = np.zeros(dof_count)
+    nodes = DOFS_PER_NODE * np.arange(n)
+    x[nodes + _U], x[nodes + _V], x[nodes + _W] = displacements_m.T
+    x[nodes + _PHI], x[nodes + _W_SLOPE], x[nodes + _V_SLOPE] = fem_rotation[:, 0], -fem_rotation[:, 1], fem_rotation[:, 2]
+    u, phi = displacements_m[:, 0], fem_rotation[:, 0]
+    internal = DOFS_PER_NODE * n + INTERNAL_PER_ELEMENT * np.arange(n - 1)
+    x[internal] = 0.5 * (phi[:-1] + phi[1:])
+    x[internal + 1] = u[:-1] + (u[1:] - u[:-1]) / 3.0
+    x[internal + 2] = u[:-1] + 2.0 * (u[1:] - u[:-1]) / 3.0
+    return x
+
+
+def node_fem_rotations(x: np.ndarray, nodes: int) -> np.ndarray:
+    """(dphi, -dw', dv') (n, 3) at the nodes of a FEM DOF vector."""
+    at = DOFS_PER_NODE * np.arange(nodes)
+    return np.column_stack([x[at + _PHI], -x[at + _W_SLOPE], x[at + _V_SLOPE]])
+
+
+@dataclass(frozen=True)
+class NewtonPicardStep:
+    """What one correction did: the modal correction written (2n,), the control step (3,) in the
+    blade's control unit, and the root pitch predicted for the periodic state (3,) [rad]."""
+
+    correction: np.ndarray
+    control_step: np.ndarray
+    predicted_pitch_rad: np.ndarray
+
+
+class NewtonPicard:
+    """Corrections of a single multibody blade towards its periodic state (module doc).
+
+    ``begin_revolution`` before each revolution at nominal damping, ``finish_revolution`` after it.
+    """
+
+    settling_revolutions = SETTLING_REVOLUTIONS
+
+    def __init__(self, formulation, revolution_map: RevolutionMap, slow_multiplier: float = SLOW_MULTIPLIER):
+        model = formulation.model
+        if len(model.blades) != 1 or model.swashplate is not None:
+            raise ValueError("the Newton-Picard periodic solution is for a single blade on prescribed controls")
+        self.formulation, self.map = formulation, revolution_map
+        self._mbs, self._hub = model.mbs, model.hub_node
+        self._nodes = model.blades[0].beam.nodes
+        self._omega = model.case.rotor.omega_rad_s
+        self._projection = revolution_map.basis.T @ revolution_map.mass
+        self._dof_count = revolution_map.basis.shape[0]
+        if (self._dof_count + INTERNAL_PER_ELEMENT) != (DOFS_PER_NODE + INTERNAL_PER_ELEMENT) * len(self._nodes):
+            raise ValueError(f"the FEM map has {self._dof_count} DOFs, not those of the blade's {len(self._nodes)} nodes")
+        multipliers, vectors = np.linalg.eig(revolution_map.monodromy)
+        slow = np.abs(multipliers) > slow_multiplier
+        self.multipliers = multipliers[np.argsort(-np.abs(multipliers))]
+        self._right, self._left, self._mu = vectors[:, slow], np.linalg.inv(vectors)[slow], multipliers[slow]
+        self._start: NodeStates | None = None
+
+    def begin_revolution(self) -> None:
+        self._start = read_node_states(self._mbs, self._hub, self._nodes)
+
+    def finish_revolution(self, loads: BladeLoads, target: TrimTarget, trim_jacobian: np.ndarray) -> NewtonPicardStep:
+        """Write the correction towards the periodic state into the blade; the control step."""
+        if self._start is None:
+            raise RuntimeError("finish_revolution without begin_revolution")
+        end = read_node_states(self._mbs, self._hub, self._nodes)
+        residual = self._modal(node_change(end, self._start, self._omega), self._start.axes)
+        to_fixed_point = self._solve_slow(residual)
+        predicted = pitch_harmonics(loads.root_pitch_rad) + self.map.pitch_state @ to_fixed_point
+        step = np.linalg.solve(trim_jacobian, target.as_array() - predicted)
+        control_angles = np.linalg.solve(self.map.pitch_control, trim_jacobian @ step)
+        shift = self._solve_slow(self.map.control @ control_angles)
+        correction = self._in_slow(to_fixed_point - residual + shift)
+        self._write(correction, end.axes)
+        self._start = None
+        return NewtonPicardStep(correction, step, predicted)
+
+    def _modal(self, change, axes) -> np.ndarray:
+        x = fem_dofs(self._dof_count, change.displacements_m, fem_rotations(change.rotations_rad, axes))
+        x_dot = fem_dofs(self._dof_count, change.velocities_m_s, fem_rotations(change.angular_velocities_rad_s, axes))
+        return np.concatenate([self._projection @ x, self._projection @ x_dot])
+
+    def _solve_slow(self, change: np.ndarray) -> np.ndarray:
+        """(I - A)^-1 change in the slow subspace."""
+        return (self._right @ ((self._left @ change) / (1.0 - self._mu))).real
+
+    def _in_slow(self, z: np.ndarray) -> np.ndarray:
+        return (self._right @ (self._left @ z)).real
+
+    def _write(self, correction: np.ndarray, axes: np.ndarray) -> None:
+        n = correction.size // 2
+        basis, nodes = self.map.basis, len(self._nodes)
+        turns = hub_rotations(node_fem_rotations(basis @ correction[:n], nodes), axes)
+        rates = hub_rotations(node_fem_rotations(basis @ correction[n:], nodes), axes)
+        write_node_rotations(self._mbs, self._hub, self._nodes, turns, rates, self._omega)
