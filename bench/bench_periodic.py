@@ -7,10 +7,11 @@ reference march, and the cost of a revolution; prints, never asserts.
    revolutions, the whole process timed from a fresh interpreter (start-up included). Target 1.5 s.
 2. The UH-60A blade under the counter-8534 airloads and damper force: s/rev over 7 revolutions
    at fixed controls and settling damping (median of 7). Target 0.25 s/rev.
-3. Each flight (8534, 9017): the default march (revolutions, wall time) against a reference march
-   at periodicity tolerance 1e-6 (at most 200 revolutions): the largest peak-to-peak difference of
-   every output, % of its group's largest peak to peak, and the largest harmonic (0-10)
-   difference, of the group scale. Targets: at most 10 revolutions, 0.1 % and 1e-3.
+3. Each flight (8534, 9017), the march and Newton-Picard (revolutions, wall time) against a
+   reference march at periodicity tolerance 1e-6 (at most 200 revolutions) trimmed to 1e-3 deg:
+   the largest peak-to-peak difference of every output, % of its group's largest peak to peak,
+   and the largest harmonic (0-10) difference, of the group scale. Targets: at most 10
+   revolutions, 0.1 % and 1e-3.
 
     .venv/bin/python bench/bench_periodic.py [--skip-reference]
 """
@@ -84,23 +85,34 @@ def errors(loads, reference) -> tuple[float, float]:
     return worst_pp, worst_h
 
 
+def reference_settings():
+    """The reference march: periodic to 1e-6 and trimmed to 1e-3 deg (the default 0.05 deg trim
+    tolerance alone leaves 2.5e-3 of the group scale in the harmonics, docs/periodic_solution.md)."""
+    from rotor_exudyn.flight import FlightSettings
+
+    return FlightSettings(progress=False, periodic_tolerance=1e-6, max_revolutions=200, trim_tolerance_rad=np.radians(1e-3))
+
+
 def flights(skip_reference: bool) -> None:
     from rotor_exudyn.flight import FlightSettings
     from rotor_exudyn.run import run_flight
 
     for counter in ("c8534", "c9017"):
         case = DATA / counter / "case.toml"
-        run = run_flight(DATA / "blade.toml", case, "multibody", FlightSettings(progress=False))
-        solution = run.solution
-        line = (f"{counter}: {solution.revolutions} revolutions (converged {solution.converged}), {solution.wall_s:.1f} s, "
-                f"estimated remaining error {solution.estimated_error:.1e}")
-        if not skip_reference:
-            settings = FlightSettings(progress=False, periodic_tolerance=1e-6, max_revolutions=200)
-            reference = run_flight(DATA / "blade.toml", case, "multibody", settings).solution
-            pp, h = errors(solution.loads[0], reference.loads[0])
-            line += (f"; reference {reference.revolutions} revolutions ({reference.wall_s:.0f} s): peak to peak within "
-                     f"{100 * pp:.3f} % of the group's largest, harmonics within {h:.1e} of the group scale")
-        print(line + "   targets 10 revolutions, 0.1 %, 1e-3")
+        reference = None if skip_reference else run_flight(DATA / "blade.toml", case, "multibody", reference_settings()).solution
+        if reference is not None:
+            print(f"{counter}: reference {reference.revolutions} revolutions ({reference.wall_s:.0f} s)")
+        for method in ("march", "newton-picard"):
+            start = time.perf_counter()
+            run = run_flight(DATA / "blade.toml", case, "multibody", FlightSettings(progress=False, periodic_method=method))
+            solution = run.solution
+            line = (f"{counter} {method}: {solution.revolutions} revolutions (converged {solution.converged}), "
+                    f"{time.perf_counter() - start:.1f} s in all ({solution.wall_s:.1f} s marching), "
+                    f"estimated remaining error {solution.estimated_error:.1e}")
+            if reference is not None:
+                pp, h = errors(solution.loads[0], reference.loads[0])
+                line += f"; against the reference: peak to peak within {100 * pp:.3f} % of the group's largest, harmonics within {h:.1e}"
+            print(line + "   targets 10 revolutions, 0.1 %, 1e-3")
 
 
 def main(argv=None) -> None:
