@@ -8,7 +8,8 @@ reference march, and the cost of a revolution; prints, never asserts.
 2. The UH-60A blade under the counter-8534 airloads and damper force: s/rev over 7 revolutions
    at fixed controls and settling damping (median of 7). Target 0.25 s/rev.
 3. Each flight (8534, 9017), the march and Newton-Picard (revolutions, wall time) against a
-   reference march at periodicity tolerance 1e-6 (at most 200 revolutions) trimmed to 1e-3 deg:
+   reference march at periodicity tolerance 1e-6 (at most 200 revolutions) trimmed to 1e-3 deg,
+   at the method's own spectral radius (0.8 for the march, 0.6 for Newton-Picard):
    the largest peak-to-peak difference of every output, % of its group's largest peak to peak,
    and the largest harmonic (0-10) difference, of the group scale. Targets: at most 10
    revolutions, 0.1 % and 1e-3.
@@ -93,15 +94,33 @@ def reference_settings():
     return FlightSettings(progress=False, periodic_tolerance=1e-6, max_revolutions=200, trim_tolerance_rad=np.radians(1e-3))
 
 
+def reference_march(case, spectral_radius: float):
+    """The reference march of ``case`` on the multibody blade at the given generalized-alpha
+    spectral radius (each method is compared with the periodic state of its own integrator)."""
+    from rotor_exudyn.airloads import load_flight_case
+    from rotor_exudyn.flight import TrimTarget, damper_force, flight_airloads, solve_flight
+    from rotor_exudyn.inputs import load_case
+    from rotor_exudyn.multibody.formulation import MultibodyFormulation, MultibodySolverSettings
+    from rotor_exudyn.multibody.loads import BladeInputs, PitchLinkControl
+    from rotor_exudyn.multibody.rotor import MultibodyOptions, build_rotor
+
+    rotor, flight = load_case(DATA / "blade.toml"), load_flight_case(case)
+    model = build_rotor(rotor, MultibodyOptions(damping=flight.spec.damping), blades=1)
+    inputs = BladeInputs(control=PitchLinkControl(), damper_force_N=damper_force(flight), airloads=flight_airloads(flight))
+    settings = reference_settings()
+    blade = MultibodyFormulation(model, inputs, settings, MultibodySolverSettings(spectral_radius=spectral_radius))
+    return solve_flight(blade, TrimTarget.from_controls(flight.spec.controls), settings)
+
+
 def flights(skip_reference: bool) -> None:
     from rotor_exudyn.flight import FlightSettings
+    from rotor_exudyn.flight.newton_picard import SPECTRAL_RADIUS
+    from rotor_exudyn.multibody.formulation import MultibodySolverSettings
     from rotor_exudyn.run import run_flight
 
+    radius = {"march": MultibodySolverSettings().spectral_radius, "newton-picard": SPECTRAL_RADIUS}
     for counter in ("c8534", "c9017"):
         case = DATA / counter / "case.toml"
-        reference = None if skip_reference else run_flight(DATA / "blade.toml", case, "multibody", reference_settings()).solution
-        if reference is not None:
-            print(f"{counter}: reference {reference.revolutions} revolutions ({reference.wall_s:.0f} s)")
         for method in ("march", "newton-picard"):
             start = time.perf_counter()
             run = run_flight(DATA / "blade.toml", case, "multibody", FlightSettings(progress=False, periodic_method=method))
@@ -109,9 +128,12 @@ def flights(skip_reference: bool) -> None:
             line = (f"{counter} {method}: {solution.revolutions} revolutions (converged {solution.converged}), "
                     f"{time.perf_counter() - start:.1f} s in all ({solution.wall_s:.1f} s marching), "
                     f"estimated remaining error {solution.estimated_error:.1e}")
-            if reference is not None:
+            if not skip_reference:
+                reference = reference_march(case, radius[method])
                 pp, h = errors(solution.loads[0], reference.loads[0])
-                line += f"; against the reference: peak to peak within {100 * pp:.3f} % of the group's largest, harmonics within {h:.1e}"
+                line += (f"; reference (spectral radius {radius[method]}) {reference.revolutions} revolutions "
+                         f"({reference.wall_s:.0f} s): peak to peak within {100 * pp:.3f} % of the group's largest, "
+                         f"harmonics within {h:.1e}")
             print(line + "   targets 10 revolutions, 0.1 %, 1e-3")
 
 

@@ -5,8 +5,9 @@ The pipeline's method (``rotor_exudyn.flight.newton_picard``, ``--periodic newto
 what can be varied: the multipliers solved for (``--slow``), the settling revolutions, the modal
 FEM's mode count, secant (Broyden) updates of the FEM's Jacobian from the blade's own revolutions,
 writing only corrections above a size, and the blade's generalized-alpha spectral radius. Every
-revolution is compared with a reference march (periodicity tolerance 1e-6, trimmed to 1e-3 deg),
-read from ``--reference`` or computed and written there (about 2.5 minutes).
+revolution is compared with a reference march at the same spectral radius (periodicity tolerance
+1e-6, trimmed to 1e-3 deg), read from ``--reference`` or computed and written there (about 2.5
+minutes).
 
     .venv/bin/python bench/newton_picard_experiment.py 8534 [--slow 0.5] [--revolutions 16] [--settle 3]
 """
@@ -19,11 +20,11 @@ from pathlib import Path
 
 import numpy as np
 
-from bench_periodic import errors, reference_settings
+from bench_periodic import errors, reference_march
 from rotor_exudyn.airloads.files import load_flight_case
 from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
 from rotor_exudyn.flight import FlightSettings
-from rotor_exudyn.flight.newton_picard import NewtonPicard
+from rotor_exudyn.flight.newton_picard import SPECTRAL_RADIUS, NewtonPicard
 from rotor_exudyn.flight.periodicity import PeriodicityMonitor
 from rotor_exudyn.flight.pipeline import solve_flight
 from rotor_exudyn.flight.section_loads import damper_force, flight_airloads
@@ -76,11 +77,10 @@ class VariantNewtonPicard(NewtonPicard):
             super()._write(correction, axes)
 
 
-def reference_loads(rotor, flight, target, path: Path | None):
+def reference_loads(counter: str, spectral_radius: float, path: Path | None):
     if path is not None and path.exists():
         return pickle.loads(path.read_bytes())
-    settings = reference_settings()
-    loads = solve_flight(build_formulation("multibody", rotor, flight, settings, 1), target, settings).loads[0]
+    loads = reference_march(DATA / f"c{counter}" / "case.toml", spectral_radius).loads[0]
     if path is not None:
         path.write_bytes(pickle.dumps(loads))
     return loads
@@ -104,20 +104,20 @@ def main(argv=None) -> None:
     parser.add_argument("--modes", type=int, default=10, help="modes of the modal FEM (plus its 2 static corrections)")
     parser.add_argument("--broyden", action="store_true", help="secant updates of the FEM's Jacobian")
     parser.add_argument("--write-above", type=float, default=0.0, help="write only corrections larger than this")
-    parser.add_argument("--spectral-radius", type=float, default=None, help="generalized-alpha rho_infinity of the blade")
+    parser.add_argument("--spectral-radius", type=float, default=SPECTRAL_RADIUS,
+                        help=f"generalized-alpha rho_infinity of the blade and of the reference [{SPECTRAL_RADIUS}]")
     parser.add_argument("--reference", type=Path, default=None, help="pickle of the reference loads (read or written)")
     args = parser.parse_args(argv)
     rotor, flight = load_case(DATA / "blade.toml"), load_flight_case(DATA / f"c{args.counter}" / "case.toml")
     target = TrimTarget.from_controls(flight.spec.controls)
-    reference = reference_loads(rotor, flight, target, args.reference)
+    reference = reference_loads(args.counter, args.spectral_radius, args.reference)
     settings = FlightSettings(progress=False)
 
     fem = FemFormulation(rotor, FemInputs(airloads=flight_airloads(flight), damper_force_N=damper_force(flight)),
                          flight.spec.damping, settings, FemSolverSettings(modes=args.modes))
     revolution_map = fem.revolution_map(target)
     blade = build_formulation("multibody", rotor, flight, settings, 1)
-    if args.spectral_radius is not None:
-        blade._simulation.timeIntegration.generalizedAlpha.spectralRadius = args.spectral_radius
+    blade._simulation.timeIntegration.generalizedAlpha.spectralRadius = args.spectral_radius
     accelerator = (BroydenNewtonPicard(blade, revolution_map, args.slow) if args.broyden
                    else VariantNewtonPicard(blade, revolution_map, args.slow, args.write_above))
     pairs = [m for m in accelerator.multipliers if m.imag >= 0.0][:6]

@@ -23,9 +23,9 @@ from rotor_exudyn.flight import (
     flight_airloads, solve_flight,
 )
 from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
-from rotor_exudyn.flight.newton_picard import NewtonPicard
+from rotor_exudyn.flight.newton_picard import SPECTRAL_RADIUS as NEWTON_PICARD_SPECTRAL_RADIUS, NewtonPicard
 from rotor_exudyn.inputs import CaseError, RotorCase, load_case
-from rotor_exudyn.multibody.formulation import MultibodyFormulation
+from rotor_exudyn.multibody.formulation import MultibodyFormulation, MultibodySolverSettings
 from rotor_exudyn.analysis.servo_loads import SERVOS, ServoLoads, write_servo_loads
 from rotor_exudyn.inputs.swashplate import check_rotor_case
 from rotor_exudyn.multibody.loads import BladeInputs, PitchLinkControl, ServoControl
@@ -170,7 +170,9 @@ def _build(name: str, rotor_case: RotorCase, flight: FlightCase, settings: Fligh
     model = build_rotor(rotor_case, MultibodyOptions(damping=flight.spec.damping), blades=blades, swashplate=swashplate)
     control = PitchLinkControl() if swashplate is None else ServoControl()
     inputs = BladeInputs(control=control, damper_force_N=damper_force(flight), airloads=flight_airloads(flight))
-    return MultibodyFormulation(model, inputs, settings)
+    corrected = settings.periodic_method == "newton-picard"
+    solver = MultibodySolverSettings(spectral_radius=NEWTON_PICARD_SPECTRAL_RADIUS) if corrected else MultibodySolverSettings()
+    return MultibodyFormulation(model, inputs, settings, solver)
 
 
 def newton_picard(model, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings, target: TrimTarget) -> NewtonPicard:

@@ -107,7 +107,8 @@ def test_newton_picard_reaches_the_marchs_periodic_state_in_half_the_revolutions
     pitch: 2e-5 deg left), and one more revolution without a correction changes it by less than
     the periodicity tolerance (9e-4 measured). Its loads agree with the march's to 4e-3 of each
     group's scale (2.6e-3 measured): the march's own error against a reference trimmed to 1e-3 deg
-    is 2.6e-3 (its 0.03 deg trim error), Newton-Picard's 9e-4 (docs/periodic_solution.md)."""
+    is 2.6e-3 (its 0.03 deg trim error), Newton-Picard's 8e-4, and its spectral radius of 0.6
+    moves the periodic state by 7e-4 (docs/periodic_solution.md)."""
     rotor, flight = uh60a
     target = TrimTarget.from_controls(flight.spec.controls)
     settings = FlightSettings(progress=False, periodic_method="newton-picard")

@@ -41,6 +41,13 @@ from rotor_exudyn.multibody.state import NodeStates, node_change, read_node_stat
 SLOW_MULTIPLIER = 0.5
 # Revolutions of settling damping before the first correction (2 converges no faster, measured).
 SETTLING_REVOLUTIONS = 3
+# The blade's generalized-alpha spectral radius under corrections (the march uses 0.8). Every
+# correction rings a 37/rev axial-chordwise mode at the swept tip that only the integrator damps
+# (the element dampers act on torsion and bending): at 0.8 it held the 9017 tip chord moment's
+# peak to peak 0.4 % off after 12 revolutions, at 0.6 0.08 %. The periodic answer itself moves
+# by 0.12 % of the peak to peak and 9e-4 of the harmonics between the two (each against a
+# reference march at its own radius), inside the 1 deg time step's error (3e-3).
+SPECTRAL_RADIUS = 0.6
 
 _U, _V, _V_SLOPE, _W, _W_SLOPE, _PHI = (NODE_DOFS.index(name) for name in ("u", "v", "v_slope", "w", "w_slope", "phi"))
 
