@@ -116,7 +116,13 @@ def run_flight(rotor_case: RotorCase | str | Path, flight: FlightCase | str | Pa
     model = build_formulation(formulation, rotor_case, flight, settings, blades, swashplate)
     target = TrimTarget.from_controls(flight.spec.controls)
 
-    accelerator = None if settings.periodic_method == "march" else newton_picard(model, rotor_case, flight, settings, target)
+    accelerator = None
+    if settings.periodic_method == "newton-picard":
+        try:
+            accelerator = newton_picard(model, rotor_case, flight, settings, target)
+        except ValueError as error:   # a case the modal FEM cannot model, or more than one blade
+            raise CaseError(rotor_case.source, "", f"{error} (--periodic newton-picard needs the modal FEM of the same "
+                            f"blade; flight case {flight.spec.source})") from error
 
     def finished(solution: FlightSolution) -> FlightRun:
         servo = getattr(model, "last_servo_loads", None)

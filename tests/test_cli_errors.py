@@ -261,6 +261,24 @@ def test_swashplate_options_that_cannot_work_are_input_errors(tmp_path, capsys, 
     assert code == 2 and message in err
 
 
+@pytest.mark.parametrize("args, message", [
+    (["run", "--periodic", "newton-picard", "--formulation", "modal"], "not with --formulation modal"),
+    (["run", "--periodic", "newton-picard", "--swashplate"], "not with --swashplate"),
+])
+def test_newton_picard_on_what_it_cannot_correct_is_a_usage_error(tmp_path, capsys, args, message):
+    code, err = run_cli(args + ["--out", tmp_path / "o"], capsys)
+    assert code == 2 and message in err and not (tmp_path / "o").exists()
+
+
+def test_newton_picard_on_a_blade_the_modal_fem_cannot_model_is_an_input_error(tmp_path, capsys):
+    """Without a control spring the FEM has no way to impose the controls, so there is no map to
+    correct the multibody blade with: exit 2 naming the blade file, nothing written."""
+    blade = copied_blade(tmp_path, control_stiffness_Nm_per_rad="0.0")
+    code, err = run_cli(["run", "--blade", blade, "--periodic", "newton-picard", "--out", tmp_path / "o"], capsys)
+    assert code == 2 and "newton-picard" in err and "blade.toml" in err
+    assert not (tmp_path / "o").exists()
+
+
 def test_a_rotor_case_whose_pitch_links_differ_from_the_swashplate_files_is_an_input_error(tmp_path, capsys):
     """The pitch links are stated once, in the rotor case the swashplate file names; a run with
     another rotor case must agree with it or stop before any work."""
