@@ -182,14 +182,19 @@ def _build(name: str, rotor_case: RotorCase, flight: FlightCase, settings: Fligh
 
 
 def newton_picard(model, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings, target: TrimTarget) -> NewtonPicard:
-    """The Newton-Picard corrector of a single multibody blade, with the modal FEM's one-revolution
-    map of the same blade and flight."""
-    if not isinstance(model, MultibodyFormulation) or len(model.model.blades) != 1 or model.model.swashplate is not None:
-        raise ValueError("--periodic newton-picard is for the single multibody blade on prescribed controls "
-                         "(formulation multibody, one blade, no swashplate)")
+    """The Newton-Picard corrector of a multibody rotor, with the modal FEM's one-revolution map
+    of the same blade and flight from each blade's azimuth."""
+    if not isinstance(model, MultibodyFormulation):
+        raise ValueError("--periodic newton-picard corrects the multibody formulation")
+    if model.model.swashplate is not None:
+        # Measured on 9017 at 75 kg: converged after 18 revolutions, but the blades still differed
+        # (3 and 5/rev servo loads 3-5 % of the 4/rev, the march 0.3 %): the plate, which the
+        # blade's map does not know, couples the blades' corrections (docs/periodic_solution.md).
+        raise ValueError("--periodic newton-picard does not yet correct the rotor on the swashplate")
     fem = FemFormulation(rotor_case, FemInputs(airloads=flight_airloads(flight), damper_force_N=damper_force(flight)),
                          flight.spec.damping, replace(settings, progress=False), FemSolverSettings(modes=MODAL_MODES))
-    return NewtonPicard(model, fem.revolution_map(target))
+    maps = [fem.revolution_map(target, blade.azimuth_offset_rad) for blade in model.model.blades]
+    return NewtonPicard(model, maps)
 
 
 def check_consistent(rotor_case: RotorCase, flight: FlightCase) -> None:

@@ -262,11 +262,12 @@ def test_swashplate_options_that_cannot_work_are_input_errors(tmp_path, capsys, 
 
 
 @pytest.mark.parametrize("args, message", [
-    (["run", "--periodic", "newton-picard", "--formulation", "modal"], "not with --formulation modal"),
-    (["run", "--periodic", "newton-picard", "--swashplate"], "not with --swashplate"),
+    (["--formulation", "fem"], "not --formulation fem"),
+    (["--formulation", "modal"], "not --formulation modal"),
+    (["--swashplate"], "does not yet correct the rotor on the swashplate"),
 ])
 def test_newton_picard_on_what_it_cannot_correct_is_a_usage_error(tmp_path, capsys, args, message):
-    code, err = run_cli(args + ["--out", tmp_path / "o"], capsys)
+    code, err = run_cli(["run", "--periodic", "newton-picard", *args, "--out", tmp_path / "o"], capsys)
     assert code == 2 and message in err and not (tmp_path / "o").exists()
 
 

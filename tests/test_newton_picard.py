@@ -75,30 +75,32 @@ def test_a_written_rotation_is_read_back_and_stretches_no_element(uh60a):
     assert np.all(change.displacements_m[0] == 0.0)   # the root stays at the hinge
 
 
-def test_the_revolution_map_predicts_the_modal_fems_next_revolution(uh60a):
+@pytest.mark.parametrize("start_deg", [0.0, 90.0])
+def test_the_revolution_map_predicts_the_modal_fems_next_revolution(uh60a, start_deg):
     """From the harmonic balance's periodic state moved along the slowest Floquet mode by 1e-3 of
     its size, one HHT revolution of the modal FEM ends where the linear map says: the modal system
     is linear but for its follower airloads, and the map's central differences are exact for a
-    linear map (achieved 2.5e-9 of the change)."""
+    linear map (achieved 2.5e-9 of the change from 0 deg, 4e-8 from 90 deg, blade 2 of four)."""
     rotor, flight = uh60a
     fem = build_formulation("modal", rotor, flight, FlightSettings(progress=False), 1)
     target = TrimTarget.from_controls(flight.spec.controls)
-    revolution_map = fem.revolution_map(target)
+    start = np.radians(start_deg)
+    revolution_map = fem.revolution_map(target, start)
     multipliers, vectors = np.linalg.eig(revolution_map.monodromy)
     slowest = np.argmax(np.abs(multipliers))
     assert 0.85 < abs(multipliers[slowest]) < 0.95            # the lightly damped lag mode (docs/periodic_solution.md)
     periodic = fem.harmonic_balance(target)
-    z_0 = np.concatenate([periodic.eta_at_zero, periodic.eta_dot_at_zero])
+    z_0 = periodic.state_at(start)
     n = z_0.size // 2
     move = vectors[:, slowest].real
     move *= 1e-3 * np.linalg.norm(z_0) / np.linalg.norm(move)
     ends = []
-    for start in (z_0, z_0 + move):
-        fem._stepper.restart(fem.period_s, start[:n], start[n:])
+    for state in (z_0, z_0 + move):
+        fem._stepper.restart(fem.period_s + start / fem.omega, state[:n], state[n:])
         fem.advance_revolution(periodic.controls, None)
         ends.append(np.concatenate([fem._stepper.y, fem._stepper.v]))
     predicted = revolution_map.monodromy @ move
-    assert np.linalg.norm(ends[1] - ends[0] - predicted) < 1e-8 * np.linalg.norm(predicted)
+    assert np.linalg.norm(ends[1] - ends[0] - predicted) < 1e-7 * np.linalg.norm(predicted)
 
 
 def test_newton_picard_reaches_the_marchs_periodic_state_in_half_the_revolutions(uh60a):

@@ -82,9 +82,10 @@ def _run(args) -> int:
         check_output_file(args.json, "--json")
     settings = replace(march_settings(args), periodic_method=args.periodic)
     coupling = _swashplate(args)
-    if args.periodic == "newton-picard" and (args.formulation != "multibody" or coupling is not None):
-        raise UsageError("--periodic newton-picard is for the single multibody blade: not with "
-                         + ("--swashplate" if coupling is not None else f"--formulation {args.formulation}"))
+    if args.periodic == "newton-picard" and args.formulation != "multibody":
+        raise UsageError(f"--periodic newton-picard corrects the multibody formulation, not --formulation {args.formulation}")
+    if args.periodic == "newton-picard" and coupling is not None:
+        raise UsageError("--periodic newton-picard does not yet correct the rotor on the swashplate (docs/periodic_solution.md)")
     try:
         run = run_flight(args.blade, args.case, args.formulation, settings, check_thrust_weight=not args.allow_thrust_mismatch,
                          swashplate=coupling)

@@ -182,7 +182,7 @@ class HarmonicBalanceResult:
 
     loads : BladeLoads of the periodic response; controls : trimmed control angles (3,) [rad];
     iterations : fixed-point passes; change : last relative change of the modal coordinates;
-    wall_s : wall time [s]; eta_at_zero, eta_dot_at_zero : (n,) the modal state at psi = 0
+    wall_s : wall time [s]; eta, eta_dot : (steps, n) the modal state at psi_k = 2 pi k / steps
     """
 
     loads: BladeLoads
@@ -190,8 +190,17 @@ class HarmonicBalanceResult:
     iterations: int
     change: float
     wall_s: float
-    eta_at_zero: np.ndarray
-    eta_dot_at_zero: np.ndarray
+    eta: np.ndarray
+    eta_dot: np.ndarray
+
+    def state_at(self, azimuth_rad: float) -> np.ndarray:
+        """z = (eta, eta_dot) (2n,) at an azimuth of the sample grid."""
+        steps = self.eta.shape[0]
+        position = azimuth_rad / (2.0 * np.pi) * steps
+        if abs(position - round(position)) > 1e-6:
+            raise ValueError(f"azimuth {np.degrees(azimuth_rad):g} deg is not on the {steps}-step grid")
+        k = int(round(position)) % steps
+        return np.concatenate([self.eta[k], self.eta_dot[k]])
 
 
 @dataclass(frozen=True, eq=False)
@@ -281,6 +290,7 @@ class FemFormulation:
         steps = self.settings.steps_per_rev
         coordinates, rates, control = [], [], []
         stepper = self._stepper
+        first_step = int(round(self.omega * stepper.t / (2.0 * np.pi) * steps)) % steps   # azimuth index of the start
         for j in range(1, steps + 1):
             try:
                 self._iterations += stepper.step(self.step_s)
@@ -296,7 +306,7 @@ class FemFormulation:
         self._revolution += 1
         system = stepper.system
         return (self._blade_loads(system.to_physical(np.array(coordinates)), system.rates_to_physical(np.array(rates)),
-                                  np.array(control)),)
+                                  np.array(control), first_step),)
 
     @property
     def newton_iterations_per_step(self) -> float:
@@ -502,11 +512,12 @@ class FemFormulation:
         rates = np.fft.irfft(np.pad(1j * w[:, None] * coefficients, ((0, steps // 2 - harmonics), (0, 0))), n=steps, axis=0)
         q, q_dot = system.to_physical(eta), system.rates_to_physical(rates)
         loads = self._loads_on_grid(q, q_dot, self._periodic_control(psi))
-        return HarmonicBalanceResult(loads, self._controls.copy(), iteration, change, time.perf_counter() - start,
-                                     eta[0].copy(), rates[0].copy())
+        return HarmonicBalanceResult(loads, self._controls.copy(), iteration, change, time.perf_counter() - start, eta, rates)
 
-    def revolution_map(self, target: TrimTarget, relative_step: float = 1e-3, control_step_rad: float = 1e-4) -> RevolutionMap:
-        """The one-revolution map about the trimmed periodic state of the harmonic balance.
+    def revolution_map(self, target: TrimTarget, start_azimuth_rad: float = 0.0, relative_step: float = 1e-3,
+                       control_step_rad: float = 1e-4) -> RevolutionMap:
+        """The one-revolution map from ``start_azimuth_rad`` (on the step grid) about the trimmed
+        periodic state of the harmonic balance.
 
         Each coordinate of z is moved by ``relative_step`` of its size (at least of the largest
         coordinate of its half, eta or eta_dot, so that a small one is not moved by round-off),
@@ -514,9 +525,9 @@ class FemFormulation:
         """
         start = time.perf_counter()
         periodic = self.harmonic_balance(target)
-        z_0 = np.concatenate([periodic.eta_at_zero, periodic.eta_dot_at_zero])
-        n = periodic.eta_at_zero.size
-        t_0 = self.period_s * np.ceil(self.settings.ramp_revolutions)
+        z_0 = periodic.state_at(start_azimuth_rad)
+        n = z_0.size // 2
+        t_0 = self.period_s * np.ceil(self.settings.ramp_revolutions) + start_azimuth_rad / self.omega
 
         def revolution(z, controls):
             self._stepper.restart(t_0, z[:n], z[n:])
@@ -574,10 +585,11 @@ class FemFormulation:
             self._moments_at = self.steady
         return self._moments
 
-    def _blade_loads(self, q: np.ndarray, q_dot: np.ndarray, control_rad: np.ndarray) -> BladeLoads:
-        """``BladeLoads`` from the states of the revolution's steps t_k + h .. t_k + T."""
+    def _blade_loads(self, q: np.ndarray, q_dot: np.ndarray, control_rad: np.ndarray, first_step: int = 0) -> BladeLoads:
+        """``BladeLoads`` from the states of the revolution's steps t_0 + h .. t_0 + T, t_0 at the
+        azimuth of step ``first_step``, ordered by azimuth from 0."""
         steps = self.settings.steps_per_rev
-        order = np.argsort(np.arange(1, steps + 1) % steps, kind="stable")
+        order = np.argsort((first_step + np.arange(1, steps + 1)) % steps, kind="stable")
         return self._loads_on_grid(q[order], q_dot[order], control_rad[order])
 
     def _loads_on_grid(self, q: np.ndarray, q_dot: np.ndarray, control_rad: np.ndarray) -> BladeLoads:

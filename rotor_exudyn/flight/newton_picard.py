@@ -20,7 +20,7 @@ blade (``multibody.state``). Before, ``SETTLING_REVOLUTIONS`` revolutions with t
 take down the start-up, which is too large for a linear map.
 
 Sections turn about their own axis: a node's small rotation is dphi e_1 + (0, -dw', dv') in the
-hub frame, with e_1 the deformed section axis (reading it about the hub's x axis instead mixes the
+blade's rotating frame, with e_1 the deformed section axis (reading it about the hub's x axis instead mixes the
 pitch into the flap slope: with 18 deg of pitch and 7 deg of lag a factor 2 on the tip flap
 displacement).
 """
@@ -88,74 +88,97 @@ def node_fem_rotations(x: np.ndarray, nodes: int) -> np.ndarray:
 
 @dataclass(frozen=True)
 class NewtonPicardStep:
-    """What one correction did: the modal correction written (2n,), the control step (3,) in the
-    blade's control unit, and the root pitch predicted for the periodic state (3,) [rad]."""
+    """What one correction did: the modal corrections written (one (2n,) per blade), the control
+    step (3,) in the rotor's control unit, and blade 1's root pitch predicted for the periodic
+    state (3,) [rad]."""
 
-    correction: np.ndarray
+    corrections: tuple[np.ndarray, ...]
     control_step: np.ndarray
     predicted_pitch_rad: np.ndarray
 
 
-class NewtonPicard:
-    """Corrections of a single multibody blade towards its periodic state (module doc).
+class BladeCorrector:
+    """One blade's part (module doc): its map (from the blade's azimuth at the revolution
+    boundaries), its state at the start of the revolution, its correction."""
 
-    ``begin_revolution`` before each revolution at nominal damping, ``finish_revolution`` after it.
-    """
-
-    settling_revolutions = SETTLING_REVOLUTIONS
-
-    def __init__(self, formulation, revolution_map: RevolutionMap, slow_multiplier: float = SLOW_MULTIPLIER):
-        model = formulation.model
-        if len(model.blades) != 1 or model.swashplate is not None:
-            raise ValueError("the Newton-Picard periodic solution is for a single blade on prescribed controls")
-        self.formulation, self.map = formulation, revolution_map
-        self._mbs, self._hub = model.mbs, model.hub_node
-        self._nodes = model.blades[0].beam.nodes
-        self._omega = model.case.rotor.omega_rad_s
+    def __init__(self, mbs, hub_node: int, blade, omega_rad_s: float, revolution_map: RevolutionMap, slow_multiplier: float):
+        self.map, self._mbs, self._hub, self._omega = revolution_map, mbs, hub_node, omega_rad_s
+        self._nodes, self._offset = blade.beam.nodes, blade.azimuth_offset_rad
         self._projection = revolution_map.basis.T @ revolution_map.mass
         self._dof_count = revolution_map.basis.shape[0]
-        if (self._dof_count + INTERNAL_PER_ELEMENT) != (DOFS_PER_NODE + INTERNAL_PER_ELEMENT) * len(self._nodes):
+        if self._dof_count + INTERNAL_PER_ELEMENT != (DOFS_PER_NODE + INTERNAL_PER_ELEMENT) * len(self._nodes):
             raise ValueError(f"the FEM map has {self._dof_count} DOFs, not those of the blade's {len(self._nodes)} nodes")
         multipliers, vectors = np.linalg.eig(revolution_map.monodromy)
         slow = np.abs(multipliers) > slow_multiplier
         self.multipliers = multipliers[np.argsort(-np.abs(multipliers))]
         self._right, self._left, self._mu = vectors[:, slow], np.linalg.inv(vectors)[slow], multipliers[slow]
         self._start: NodeStates | None = None
+        self._end: NodeStates | None = None
 
     def begin_revolution(self) -> None:
-        self._start = read_node_states(self._mbs, self._hub, self._nodes)
+        self._start = read_node_states(self._mbs, self._hub, self._nodes, self._offset)
 
-    def finish_revolution(self, loads: BladeLoads, target: TrimTarget, trim_jacobian: np.ndarray) -> NewtonPicardStep:
-        """Write the correction towards the periodic state into the blade; the control step."""
+    def to_fixed_point(self) -> tuple[np.ndarray, np.ndarray]:
+        """(residual, z* - z(0)) of the revolution just run, in the slow subspace."""
         if self._start is None:
             raise RuntimeError("finish_revolution without begin_revolution")
-        end = read_node_states(self._mbs, self._hub, self._nodes)
-        residual = self._modal(node_change(end, self._start, self._omega), self._start.axes)
-        to_fixed_point = self._solve_slow(residual)
-        predicted = pitch_harmonics(loads.root_pitch_rad) + self.map.pitch_state @ to_fixed_point
-        step = np.linalg.solve(trim_jacobian, target.as_array() - predicted)
-        control_angles = np.linalg.solve(self.map.pitch_control, trim_jacobian @ step)
-        shift = self._solve_slow(self.map.control @ control_angles)
-        correction = self._in_slow(to_fixed_point - residual + shift)
-        self._write(correction, end.axes)
-        self._start = None
-        return NewtonPicardStep(correction, step, predicted)
+        self._end = read_node_states(self._mbs, self._hub, self._nodes, self._offset)
+        residual = self._modal(node_change(self._end, self._start, self._omega), self._start.axes)
+        return residual, self.solve_slow(residual)
+
+    def correct(self, residual: np.ndarray, to_fixed_point: np.ndarray, control_angles_rad: np.ndarray) -> np.ndarray:
+        """Write the difference between the fixed point (moved by the control step) and the present state."""
+        shift = self.solve_slow(self.map.control @ control_angles_rad)
+        correction = (self._right @ (self._left @ (to_fixed_point - residual + shift))).real
+        n = correction.size // 2
+        basis, nodes, axes = self.map.basis, len(self._nodes), self._end.axes
+        turns = hub_rotations(node_fem_rotations(basis @ correction[:n], nodes), axes)
+        rates = hub_rotations(node_fem_rotations(basis @ correction[n:], nodes), axes)
+        write_node_rotations(self._mbs, self._hub, self._nodes, turns, rates, self._omega, self._offset)
+        self._start = self._end = None
+        return correction
+
+    def solve_slow(self, change: np.ndarray) -> np.ndarray:
+        """(I - A)^-1 change in the slow subspace."""
+        return (self._right @ ((self._left @ change) / (1.0 - self._mu))).real
 
     def _modal(self, change, axes) -> np.ndarray:
         x = fem_dofs(self._dof_count, change.displacements_m, fem_rotations(change.rotations_rad, axes))
         x_dot = fem_dofs(self._dof_count, change.velocities_m_s, fem_rotations(change.angular_velocities_rad_s, axes))
         return np.concatenate([self._projection @ x, self._projection @ x_dot])
 
-    def _solve_slow(self, change: np.ndarray) -> np.ndarray:
-        """(I - A)^-1 change in the slow subspace."""
-        return (self._right @ ((self._left @ change) / (1.0 - self._mu))).real
 
-    def _in_slow(self, z: np.ndarray) -> np.ndarray:
-        return (self._right @ (self._left @ z)).real
+class NewtonPicard:
+    """Corrections of every blade of a multibody rotor towards its periodic state (module doc).
 
-    def _write(self, correction: np.ndarray, axes: np.ndarray) -> None:
-        n = correction.size // 2
-        basis, nodes = self.map.basis, len(self._nodes)
-        turns = hub_rotations(node_fem_rotations(basis @ correction[:n], nodes), axes)
-        rates = hub_rotations(node_fem_rotations(basis @ correction[n:], nodes), axes)
-        write_node_rotations(self._mbs, self._hub, self._nodes, turns, rates, self._omega)
+    ``maps[k]`` is the modal FEM's one-revolution map from blade k's azimuth offset. The trim
+    steps on blade 1's predicted pitch (the pipeline trims on blade 1); every blade's fixed point
+    moves with the control step through its own map. ``begin_revolution`` before each revolution
+    at nominal damping, ``finish_revolution`` after it.
+    """
+
+    settling_revolutions = SETTLING_REVOLUTIONS
+
+    def __init__(self, formulation, maps, slow_multiplier: float = SLOW_MULTIPLIER):
+        model = formulation.model
+        if len(maps) != len(model.blades):
+            raise ValueError(f"{len(maps)} one-revolution maps for {len(model.blades)} blades")
+        omega = model.case.rotor.omega_rad_s
+        self.blades = tuple(BladeCorrector(model.mbs, model.hub_node, blade, omega, revolution_map, slow_multiplier)
+                            for blade, revolution_map in zip(model.blades, maps))
+        self.multipliers = self.blades[0].multipliers
+
+    def begin_revolution(self) -> None:
+        for blade in self.blades:
+            blade.begin_revolution()
+
+    def finish_revolution(self, loads: BladeLoads, target: TrimTarget, trim_jacobian: np.ndarray) -> NewtonPicardStep:
+        """Write every blade's correction towards the periodic state; the control step."""
+        solved = [blade.to_fixed_point() for blade in self.blades]
+        first = self.blades[0].map
+        predicted = pitch_harmonics(loads.root_pitch_rad) + first.pitch_state @ solved[0][1]
+        step = np.linalg.solve(trim_jacobian, target.as_array() - predicted)
+        control_angles = np.linalg.solve(first.pitch_control, trim_jacobian @ step)
+        corrections = tuple(blade.correct(residual, to_fixed_point, control_angles)
+                            for blade, (residual, to_fixed_point) in zip(self.blades, solved))
+        return NewtonPicardStep(corrections, step, predicted)

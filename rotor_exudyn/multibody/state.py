@@ -1,8 +1,9 @@
-"""A blade's node states in the rotating hub frame, read from Exudyn and changed in place.
+"""A blade's node states in its rotating frame, read from Exudyn and changed in place.
 
 The periodic solver (``rotor_exudyn.flight.newton_picard``) compares a blade's state at the start
 and the end of a revolution and writes a correction between revolutions. Both happen at the same
-azimuth of the hub, so a change of state is a difference in the hub frame.
+azimuth of the hub, so a change of state is a difference in the blade's rotating frame (the hub's,
+turned by the blade's azimuth offset).
 
 A change is written as small rotations of the beam's nodes and their rates. The node positions
 follow from the rotations by turning each element's chord by the mean of its end nodes' rotations,
@@ -60,13 +61,17 @@ class NodeChange:
     angular_velocities_rad_s: np.ndarray
 
 
-def hub_rotation(mbs, hub_node: int) -> np.ndarray:
-    return np.asarray(mbs.GetNodeOutput(hub_node, OUTPUT.RotationMatrix)).reshape(3, 3)
+def blade_frame(mbs, hub_node: int, azimuth_offset_rad: float = 0.0) -> np.ndarray:
+    """The rotation of a blade's rotating frame: the hub's, turned by the blade's azimuth offset
+    about the shaft (x radial along the blade, z the shaft)."""
+    hub = np.asarray(mbs.GetNodeOutput(hub_node, OUTPUT.RotationMatrix)).reshape(3, 3)
+    c, s = np.cos(azimuth_offset_rad), np.sin(azimuth_offset_rad)
+    return hub @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def read_node_states(mbs, hub_node: int, nodes) -> NodeStates:
-    """The current states of ``nodes`` in the frame of the hub node."""
-    hub = hub_rotation(mbs, hub_node)
+def read_node_states(mbs, hub_node: int, nodes, azimuth_offset_rad: float = 0.0) -> NodeStates:
+    """The current states of ``nodes`` in the rotating frame of their blade (``blade_frame``)."""
+    hub = blade_frame(mbs, hub_node, azimuth_offset_rad)
     positions = np.array([mbs.GetNodeOutput(n, OUTPUT.Position) for n in nodes]) @ hub
     rotations = np.array([hub.T @ np.asarray(mbs.GetNodeOutput(n, OUTPUT.RotationMatrix)).reshape(3, 3) for n in nodes])
     velocities = np.array([mbs.GetNodeOutput(n, OUTPUT.Velocity) for n in nodes]) @ hub
@@ -83,14 +88,14 @@ def node_change(new: NodeStates, old: NodeStates, omega_rad_s: float) -> NodeCha
 
 
 def write_node_rotations(mbs, hub_node: int, nodes, rotations_rad: np.ndarray, rates_rad_s: np.ndarray,
-                         omega_rad_s: float) -> None:
-    """Turn ``nodes`` (root first) by the small hub-frame rotation vectors ``rotations_rad`` (n, 3)
-    and change their angular velocities by ``rates_rad_s`` (n, 3); positions and velocities follow
-    (module doc)."""
+                         omega_rad_s: float, azimuth_offset_rad: float = 0.0) -> None:
+    """Turn ``nodes`` (root first) by the small rotation vectors ``rotations_rad`` (n, 3) of their
+    blade's frame and change their angular velocities by ``rates_rad_s`` (n, 3); positions and
+    velocities follow (module doc)."""
     data = mbs.systemData
     q = np.array(data.GetODE2Coordinates(CONFIGURATION.Current))
     q_t = np.array(data.GetODE2Coordinates_t(CONFIGURATION.Current))
-    hub = hub_rotation(mbs, hub_node)
+    hub = blade_frame(mbs, hub_node, azimuth_offset_rad)
     spin = hub @ np.array([0.0, 0.0, omega_rad_s])
     turns, rates = rotations_rad @ hub.T, rates_rad_s @ hub.T          # global components
     positions = np.array([mbs.GetNodeOutput(n, OUTPUT.Position) for n in nodes])
