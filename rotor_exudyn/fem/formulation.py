@@ -205,14 +205,15 @@ class HarmonicBalanceResult:
 
 @dataclass(frozen=True, eq=False)
 class RevolutionMap:
-    """The modal FEM's one-revolution map z(0) -> z(T), z = (eta, eta_dot) at psi = 0, linearised
-    by central differences about its trimmed periodic state (``FemFormulation.revolution_map``).
+    """The modal FEM's one-revolution map z(t_0) -> z(t_0 + T), z = (eta, eta_dot), from a start
+    azimuth, linearised by central differences about its trimmed periodic state
+    (``FemFormulation.revolution_map``).
 
     Fields
     ------
-    monodromy : (2n, 2n) dz(T) / dz(0); its eigenvalues are the Floquet multipliers
-    control : (2n, 3) dz(T) / d(theta_0, theta_1c, theta_1s) of the control angles [1/rad]
-    pitch_state : (3, 2n) d(root-pitch harmonics of the revolution) / dz(0)
+    monodromy : (2n, 2n) dz(t_0 + T) / dz(t_0); its eigenvalues are the Floquet multipliers
+    control : (2n, 3) dz(t_0 + T) / d(theta_0, theta_1c, theta_1s) of the control angles [1/rad]
+    pitch_state : (3, 2n) d(root-pitch harmonics of the revolution) / dz(t_0)
     pitch_control : (3, 3) d(root-pitch harmonics) / d(control angles)
     basis : (N, n) mass-normalised modal basis; mass : (N, N) mass matrix, so that a change of the
         full DOF vector dq has the modal coordinates basis^T mass dq
@@ -522,6 +523,7 @@ class FemFormulation:
         Each coordinate of z is moved by ``relative_step`` of its size (at least of the largest
         coordinate of its half, eta or eta_dot, so that a small one is not moved by round-off),
         each control by ``control_step_rad``; one HHT revolution from each state, after the ramp.
+        The march is left where the last of them ended (a formulation to be discarded or restarted).
         """
         start = time.perf_counter()
         periodic = self.harmonic_balance(target)
