@@ -8,7 +8,7 @@ import pytest
 
 from rotor_exudyn.analysis.harmonics import harmonics
 from rotor_exudyn.flight import FlightSettings, TrimTarget, solve_flight
-from rotor_exudyn.flight.newton_picard import fem_dofs, fem_rotations, hub_rotations, node_fem_rotations
+from rotor_exudyn.flight.newton_picard import fem_dofs, fem_rotations, frame_rotations, node_fem_rotations
 from rotor_exudyn.flight.periodicity import ZERO_SCALE, PeriodicityMonitor
 from rotor_exudyn.fem.model import build_model
 from rotor_exudyn.inputs import load_case
@@ -29,9 +29,9 @@ def test_section_rotations_turn_about_the_deformed_axis_and_back():
     axes = np.column_stack([np.ones(6), 0.2 * rng.standard_normal(6), 0.1 * rng.standard_normal(6)])
     axes /= np.linalg.norm(axes, axis=1)[:, None]
     rotation = rng.standard_normal((6, 3))
-    turns = hub_rotations(rotation, axes)
+    turns = frame_rotations(rotation, axes)
     # A pure dphi turns about the section's own axis; the slopes add the hub-frame y and z parts.
-    np.testing.assert_allclose(hub_rotations(np.column_stack([rotation[:, 0], np.zeros((6, 2))]), axes),
+    np.testing.assert_allclose(frame_rotations(np.column_stack([rotation[:, 0], np.zeros((6, 2))]), axes),
                                rotation[:, :1] * axes, rtol=0, atol=1e-15)
     np.testing.assert_allclose(fem_rotations(turns, axes), rotation, rtol=0, atol=1e-14)
 

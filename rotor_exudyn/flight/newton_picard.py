@@ -39,27 +39,29 @@ from rotor_exudyn.multibody.state import NodeStates, node_change, read_node_stat
 # Multipliers above this are solved for; the rest decay in the march (measured on 8534: 0.85 or
 # 0.7 leave modes of 0.69-0.78 that converge far slower; 0.3 or all 24 directions do not do better).
 SLOW_MULTIPLIER = 0.5
-# Revolutions of settling damping before the first correction (2 converges no faster, measured).
+# Revolutions of settling damping before the first correction (measured on 8534: 1 or 2 leave
+# 4e-3 of the harmonics after 13 revolutions, 3 leaves 1.6e-3).
 SETTLING_REVOLUTIONS = 3
 # The blade's generalized-alpha spectral radius under corrections (the march uses 0.8). Every
 # correction rings a 37/rev axial-chordwise mode at the swept tip that only the integrator damps
 # (the element dampers act on torsion and bending): at 0.8 it held the 9017 tip chord moment's
-# peak to peak 0.4 % off after 12 revolutions, at 0.6 0.08 %. The periodic answer itself moves
-# by 0.12 % of the peak to peak and 9e-4 of the harmonics between the two (each against a
-# reference march at its own radius), inside the 1 deg time step's error (3e-3).
+# peak to peak 0.38 % off after 12 revolutions, at 0.6 0.08 %. The periodic answer itself moves
+# by 0.11-0.12 % of the peak to peak and 6.7-8.7e-4 of the harmonics between the two radii (each
+# against a reference march at its own), inside the 1 deg time step's error (3.1e-3).
 SPECTRAL_RADIUS = 0.6
 
 _U, _V, _V_SLOPE, _W, _W_SLOPE, _PHI = (NODE_DOFS.index(name) for name in ("u", "v", "v_slope", "w", "w_slope", "phi"))
 
 
 def fem_rotations(turns_rad: np.ndarray, axes: np.ndarray) -> np.ndarray:
-    """(dphi, -dw', dv') (n, 3) of small hub-frame node rotations about sections with ``axes`` (module doc)."""
+    """(dphi, -dw', dv') (n, 3) of small node rotations, in the blade's rotating frame, about
+    sections with ``axes`` (module doc)."""
     phi = turns_rad[:, 0] / axes[:, 0]
     return np.column_stack([phi, turns_rad[:, 1] - phi * axes[:, 1], turns_rad[:, 2] - phi * axes[:, 2]])
 
 
-def hub_rotations(fem_rotation: np.ndarray, axes: np.ndarray) -> np.ndarray:
-    """The inverse of ``fem_rotations``: hub-frame rotation vectors from (dphi, -dw', dv')."""
+def frame_rotations(fem_rotation: np.ndarray, axes: np.ndarray) -> np.ndarray:
+    """The inverse of ``fem_rotations``: rotation vectors in the blade's frame from (dphi, -dw', dv')."""
     slopes = np.column_stack([np.zeros(len(axes)), fem_rotation[:, 1], fem_rotation[:, 2]])
     return fem_rotation[:, :1] * axes + slopes
 
@@ -132,8 +134,8 @@ class BladeCorrector:
         correction = (self._right @ (self._left @ (to_fixed_point - residual + shift))).real
         n = correction.size // 2
         basis, nodes, axes = self.map.basis, len(self._nodes), self._end.axes
-        turns = hub_rotations(node_fem_rotations(basis @ correction[:n], nodes), axes)
-        rates = hub_rotations(node_fem_rotations(basis @ correction[n:], nodes), axes)
+        turns = frame_rotations(node_fem_rotations(basis @ correction[:n], nodes), axes)
+        rates = frame_rotations(node_fem_rotations(basis @ correction[n:], nodes), axes)
         write_node_rotations(self._mbs, self._hub, self._nodes, turns, rates, self._omega, self._offset)
         self._start = self._end = None
         return correction

@@ -34,9 +34,9 @@ CONFIGURATION = exu.ConfigurationType
 
 @dataclass(frozen=True)
 class NodeStates:
-    """A beam's nodes in the hub frame: positions (n, 3) [m], section frames (n, 3, 3) (columns:
-    axis, leading edge, flap normal), velocities (n, 3) [m/s] and angular velocities (n, 3)
-    [rad/s], both absolute (the hub's rotation included)."""
+    """A beam's nodes in their blade's rotating frame: positions (n, 3) [m], section frames
+    (n, 3, 3) (columns: axis, leading edge, flap normal), velocities (n, 3) [m/s] and angular
+    velocities (n, 3) [rad/s], both absolute (the hub's rotation included)."""
 
     positions_m: np.ndarray
     rotations: np.ndarray
@@ -51,7 +51,7 @@ class NodeStates:
 
 @dataclass(frozen=True)
 class NodeChange:
-    """The change between two node states at the same azimuth, hub frame: displacements (n, 3)
+    """The change between two node states at the same azimuth, blade frame: displacements (n, 3)
     [m], small rotation vectors (n, 3) [rad], velocities relative to the rotating hub (n, 3)
     [m/s] and angular velocities (n, 3) [rad/s]."""
 
