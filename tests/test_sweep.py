@@ -108,6 +108,9 @@ def test_a_failing_run_is_recorded_and_the_sweep_goes_on(tmp_path, monkeypatch, 
     (("max_revolutions = 2", "max_revolutions = 2\nmax_revolution = 3"), ["sweep.max_revolution", "did you mean"]),
     (("max_revolutions = 2", 'max_revolutions = 2\ncombine = "zip"\n[axes.x]'), ["axes.x", "non-empty array"]),
     (("[axes]", '[axes]\n"controls.theta_0_deg" = [10.0]\n'), None),
+    (("max_revolutions = 2", 'max_revolutions = 2\nperiodic = "shooting"'), ["sweep.periodic", "march, newton-picard"]),
+    (("max_revolutions = 2", 'max_revolutions = 2\nperiodic = "newton-picard"\nformulation = "fem"'),
+     ["sweep.periodic", "corrects the multibody formulation, not fem"]),
 ])
 def test_bad_sweep_files_are_refused_up_front_naming_the_axis_and_value(tmp_path, capsys, change, message):
     text = SMALL.replace(*change)
@@ -129,3 +132,14 @@ def test_a_flight_file_axis_and_zip_pair_the_values(tmp_path):
     assert [(Path(r["flight_case"]).parent.name, r["damping.flap_ratio"]) for r in runs] == [("c8534", 0.04), ("c9017", 0.05)]
     with pytest.raises(CaseError, match="axes.flight_case: every entry must name an existing flight-case file"):
         load_sweep(sweep_file(tmp_path, text.replace("c9017", "c0000")), FORMULATIONS)
+
+
+def test_a_newton_picard_sweep_runs_each_case_with_the_corrections(tmp_path):
+    """``periodic = "newton-picard"`` reaches every run: its summary names the method and the modal
+    FEM's multipliers (two revolutions: settling only, not converged)."""
+    text = SMALL.replace("max_revolutions = 2", 'max_revolutions = 2\nperiodic = "newton-picard"')
+    out = tmp_path / "out"
+    assert main(["sweep", str(sweep_file(tmp_path, text)), "--out", str(out), "--workers", "1"]) == 4
+    for run in ("run0", "run1"):
+        summary = json.loads((out / "runs" / run / "summary.json").read_text())
+        assert summary["periodic_method"] == "newton-picard" and len(summary["newton_picard_multipliers"]) > 0

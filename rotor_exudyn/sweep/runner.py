@@ -43,7 +43,8 @@ def run_one(spec: RunSpec, runs_folder: str) -> dict:
     row = {"run": spec.run_id, **{f"param:{k}": v for k, v in spec.parameters.items()}}
     with atomic_folder(target) as staging:
         blade, flight = spec.write_cases(staging / "cases")
-        settings = FlightSettings(max_revolutions=spec.max_revolutions, periodic_tolerance=spec.tolerance, progress=False)
+        settings = FlightSettings(max_revolutions=spec.max_revolutions, periodic_tolerance=spec.tolerance, progress=False,
+                                  periodic_method=spec.periodic)
         try:
             run = run_flight(blade, flight, spec.formulation, settings)
             write_run(run, staging)

@@ -9,6 +9,7 @@ Format (docs/sweeps.md)::
     combine = "product"                              # or "zip" (axes of equal length)
     max_revolutions = 40                             # optional march settings
     tolerance = 2e-3
+    periodic = "march"                               # or "newton-picard" (multibody only)
 
     [axes]
     "damping.flap_ratio" = [0.0, 0.02, 0.04, 0.06]  # any scalar of the case files by dotted key
@@ -33,10 +34,11 @@ from pathlib import Path
 import tomli_w
 
 from rotor_exudyn.airloads import load_flight_case
+from rotor_exudyn.flight.solution import PERIODIC_METHODS
 from rotor_exudyn.inputs import CaseError, load_case
 from rotor_exudyn.inputs.toml_table import TomlTable, read_toml
 
-SWEEP_KEYS = ("name", "blade", "flight", "formulation", "combine", "max_revolutions", "tolerance", "axes")
+SWEEP_KEYS = ("name", "blade", "flight", "formulation", "combine", "max_revolutions", "tolerance", "periodic", "axes")
 COMBINE = ("product", "zip")
 FLIGHT_FILE_AXIS = "flight_case"
 FLIGHT_TABLES = ("damping", "controls", "flight")
@@ -67,6 +69,7 @@ class SweepSpec:
     max_revolutions: int
     tolerance: float
     axes: tuple[Axis, ...]
+    periodic: str = "march"
 
     def runs(self) -> list[dict]:
         """The parameter set of every run, {axis key: value}, in a fixed order."""
@@ -87,6 +90,7 @@ class RunSpec:
     formulation: str
     max_revolutions: int
     tolerance: float
+    periodic: str = "march"
 
     def write_cases(self, folder: Path) -> tuple[Path, Path]:
         """The run's two case files in ``folder`` (loadable from anywhere: paths are absolute)."""
@@ -121,9 +125,14 @@ def load_sweep(path: str | Path, formulations: tuple[str, ...]) -> SweepSpec:
     tolerance = top.real("tolerance", default=2e-3)
     if tolerance <= 0.0:
         raise top.fail("tolerance", "must be > 0", tolerance)
+    periodic = top.string("periodic", default="march")
+    if periodic not in PERIODIC_METHODS:
+        raise top.fail("periodic", f"must be one of {', '.join(PERIODIC_METHODS)}", periodic)
+    if periodic == "newton-picard" and formulation != "multibody":
+        raise top.fail("periodic", f"newton-picard corrects the multibody formulation, not {formulation}", periodic)
     axes = _axes(TomlTable.from_document(source, document, "axes"), combine)
     return SweepSpec(source, top.string("name", default=source.stem), blade, flight, formulation, combine,
-                     max_revolutions, tolerance, axes)
+                     max_revolutions, tolerance, axes, periodic)
 
 
 def _existing(table: TomlTable, key: str) -> Path:
@@ -191,7 +200,7 @@ def run_specs(sweep: SweepSpec) -> list[RunSpec]:
             which, (table_name, name) = _target(axes_table, key)
             documents[which].setdefault(table_name, {})[name] = value
         run = RunSpec(f"run{index:0{width}d}", parameters, documents["blade_case"], documents["flight_case"],
-                      sweep.formulation, sweep.max_revolutions, sweep.tolerance)
+                      sweep.formulation, sweep.max_revolutions, sweep.tolerance, sweep.periodic)
         _check_loads(sweep, run)
         specs.append(run)
     return specs
