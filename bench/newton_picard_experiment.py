@@ -24,57 +24,61 @@ from bench_periodic import errors, reference_march
 from rotor_exudyn.airloads.files import load_flight_case
 from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
 from rotor_exudyn.flight import FlightSettings
-from rotor_exudyn.flight.newton_picard import SPECTRAL_RADIUS, NewtonPicard
+from rotor_exudyn.flight.newton_picard import SPECTRAL_RADIUS, BladeCorrector, NewtonPicard
 from rotor_exudyn.flight.periodicity import PeriodicityMonitor
 from rotor_exudyn.flight.pipeline import solve_flight
 from rotor_exudyn.flight.section_loads import damper_force, flight_airloads
 from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
 from rotor_exudyn.inputs import load_case
-from rotor_exudyn.multibody.state import node_change, read_node_states
 from rotor_exudyn.run import build_formulation
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "uh60a"
 
 
-class BroydenNewtonPicard(NewtonPicard):
-    """Newton-Picard whose Jacobian (I - A) starts as the FEM's and takes a rank-one secant update
-    from every revolution of the blade itself."""
+class BroydenCorrector(BladeCorrector):
+    """A blade corrector whose Jacobian (A - I) starts as the FEM's and takes a rank-one secant
+    update from every revolution of the blade itself."""
 
-    def __init__(self, formulation, revolution_map, slow_multiplier):
-        super().__init__(formulation, revolution_map, slow_multiplier)
-        self._jacobian = revolution_map.monodromy - np.eye(revolution_map.monodromy.shape[0])
+    def __init__(self, *args):
+        super().__init__(*args)
+        self._jacobian = self.map.monodromy - np.eye(self.map.monodromy.shape[0])
         self._last = None   # (residual, correction written, control effect) of the last revolution
+        self.last_correction = None
 
-    def finish_revolution(self, loads, target, trim_jacobian):
-        end = read_node_states(self._mbs, self._hub, self._nodes)
-        residual = self._modal(node_change(end, self._start, self._omega), self._start.axes)
+    def solve_slow(self, change):
+        return np.linalg.solve(self._jacobian, -change)
+
+    def to_fixed_point(self):
+        residual, _ = super().to_fixed_point()
         if self._last is not None:
             last_residual, written, control_effect = self._last
             moved = last_residual + written            # start of this revolution minus start of the last
             seen = residual - last_residual - control_effect
             self._jacobian += np.outer(seen - self._jacobian @ moved, moved) / (moved @ moved)
-        to_fixed_point = np.linalg.solve(self._jacobian, -residual)
-        predicted = pitch_harmonics(loads.root_pitch_rad) + self.map.pitch_state @ to_fixed_point
-        step = np.linalg.solve(trim_jacobian, target.as_array() - predicted)
-        control_effect = self.map.control @ np.linalg.solve(self.map.pitch_control, trim_jacobian @ step)
-        correction = self._in_slow(to_fixed_point - residual + np.linalg.solve(self._jacobian, -control_effect))
-        self._write(correction, end.axes)
-        self._last = (residual, correction, control_effect)
+        return residual, self.solve_slow(residual)
+
+    def correct(self, residual, to_fixed_point, control_angles_rad):
+        correction = super().correct(residual, to_fixed_point, control_angles_rad)
+        self._last = (residual, correction, self.map.control @ control_angles_rad)
         self.last_correction = correction
-        return type("Step", (), {"control_step": step})
+        return correction
 
 
-class VariantNewtonPicard(NewtonPicard):
-    """Newton-Picard that writes only corrections larger than ``write_above`` and remembers the last."""
+class ThresholdCorrector(BladeCorrector):
+    """A blade corrector that writes only corrections larger than ``write_above``."""
 
-    def __init__(self, formulation, revolution_map, slow_multiplier, write_above):
-        super().__init__(formulation, revolution_map, slow_multiplier)
-        self.write_above, self.last_correction = write_above, None
+    write_above = 0.0
 
-    def _write(self, correction, axes):
+    def write(self, correction):
         self.last_correction = correction if np.linalg.norm(correction) > self.write_above else 0.0 * correction
         if np.linalg.norm(correction) > self.write_above:
-            super()._write(correction, axes)
+            super().write(correction)
+
+
+def variant(broyden: bool, write_above: float):
+    """A NewtonPicard class with the experiment's blade corrector."""
+    corrector = BroydenCorrector if broyden else type("Threshold", (ThresholdCorrector,), {"write_above": write_above})
+    return type("VariantNewtonPicard", (NewtonPicard,), {"corrector": corrector})
 
 
 def reference_loads(counter: str, spectral_radius: float, path: Path | None):
@@ -118,8 +122,7 @@ def main(argv=None) -> None:
     revolution_map = fem.revolution_map(target)
     blade = build_formulation("multibody", rotor, flight, settings, 1)
     blade._simulation.timeIntegration.generalizedAlpha.spectralRadius = args.spectral_radius
-    accelerator = (BroydenNewtonPicard(blade, revolution_map, args.slow) if args.broyden
-                   else VariantNewtonPicard(blade, revolution_map, args.slow, args.write_above))
+    accelerator = variant(args.broyden, args.write_above)(blade, [revolution_map], args.slow)
     pairs = [m for m in accelerator.multipliers if m.imag >= 0.0][:6]
     print(f"modal FEM's one-revolution map in {revolution_map.wall_s:.1f} s; multipliers |mu| (cycles/rev): "
           + ", ".join(f"{abs(m):.3f} ({np.angle(m) / (2 * np.pi):+.3f})" for m in pairs))
@@ -142,7 +145,7 @@ def main(argv=None) -> None:
         jacobian = blade.trim_jacobian(loads)
         if nominal:
             controls = controls + accelerator.finish_revolution(loads, target, jacobian).control_step
-            line += f"; correction {np.linalg.norm(accelerator.last_correction):.2e}"
+            line += f"; correction {np.linalg.norm(accelerator.blades[0].last_correction):.2e}"
         elif revolution >= settings.ramp_revolutions:
             controls = controls + np.linalg.solve(jacobian, goal - pitch)
         print(line, flush=True)

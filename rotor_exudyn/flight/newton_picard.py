@@ -129,16 +129,21 @@ class BladeCorrector:
         return residual, self.solve_slow(residual)
 
     def correct(self, residual: np.ndarray, to_fixed_point: np.ndarray, control_angles_rad: np.ndarray) -> np.ndarray:
-        """Write the difference between the fixed point (moved by the control step) and the present state."""
+        """Write the difference between the fixed point (moved by the control step) and the present
+        state, in the slow subspace; returns it."""
         shift = self.solve_slow(self.map.control @ control_angles_rad)
         correction = (self._right @ (self._left @ (to_fixed_point - residual + shift))).real
+        self.write(correction)
+        self._start = self._end = None
+        return correction
+
+    def write(self, correction: np.ndarray) -> None:
+        """Add the modal change ``correction`` (2n,) to the blade at the end of the revolution."""
         n = correction.size // 2
         basis, nodes, axes = self.map.basis, len(self._nodes), self._end.axes
         turns = frame_rotations(node_fem_rotations(basis @ correction[:n], nodes), axes)
         rates = frame_rotations(node_fem_rotations(basis @ correction[n:], nodes), axes)
         write_node_rotations(self._mbs, self._hub, self._nodes, turns, rates, self._omega, self._offset)
-        self._start = self._end = None
-        return correction
 
     def solve_slow(self, change: np.ndarray) -> np.ndarray:
         """(I - A)^-1 change in the slow subspace."""
@@ -160,13 +165,14 @@ class NewtonPicard:
     """
 
     settling_revolutions = SETTLING_REVOLUTIONS
+    corrector = BladeCorrector
 
     def __init__(self, formulation, maps, slow_multiplier: float = SLOW_MULTIPLIER):
         model = formulation.model
         if len(maps) != len(model.blades):
             raise ValueError(f"{len(maps)} one-revolution maps for {len(model.blades)} blades")
         omega = model.case.rotor.omega_rad_s
-        self.blades = tuple(BladeCorrector(model.mbs, model.hub_node, blade, omega, revolution_map, slow_multiplier)
+        self.blades = tuple(self.corrector(model.mbs, model.hub_node, blade, omega, revolution_map, slow_multiplier)
                             for blade, revolution_map in zip(model.blades, maps))
         self.multipliers = self.blades[0].multipliers
 
