@@ -98,17 +98,15 @@ def reference_march(case, spectral_radius: float):
     """The reference march of ``case`` on the multibody blade at the given generalized-alpha
     spectral radius (each method is compared with the periodic state of its own integrator)."""
     from rotor_exudyn.airloads import load_flight_case
-    from rotor_exudyn.flight import TrimTarget, damper_force, flight_airloads, solve_flight
+    from rotor_exudyn.flight import TrimTarget, solve_flight
     from rotor_exudyn.inputs import load_case
-    from rotor_exudyn.multibody.formulation import MultibodyFormulation, MultibodySolverSettings
-    from rotor_exudyn.multibody.loads import BladeInputs, PitchLinkControl
-    from rotor_exudyn.multibody.rotor import MultibodyOptions, build_rotor
+    from rotor_exudyn.multibody.formulation import MultibodySolverSettings
+    from rotor_exudyn.run import build_formulation
 
     rotor, flight = load_case(DATA / "blade.toml"), load_flight_case(case)
-    model = build_rotor(rotor, MultibodyOptions(damping=flight.spec.damping), blades=1)
-    inputs = BladeInputs(control=PitchLinkControl(), damper_force_N=damper_force(flight), airloads=flight_airloads(flight))
     settings = reference_settings()
-    blade = MultibodyFormulation(model, inputs, settings, MultibodySolverSettings(spectral_radius=spectral_radius))
+    blade = build_formulation("multibody", rotor, flight, settings, 1,
+                              multibody_solver=MultibodySolverSettings(spectral_radius=spectral_radius))
     return solve_flight(blade, TrimTarget.from_controls(flight.spec.controls), settings)
 
 

@@ -30,6 +30,7 @@ from rotor_exudyn.flight.pipeline import solve_flight
 from rotor_exudyn.flight.section_loads import damper_force, flight_airloads
 from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
 from rotor_exudyn.inputs import load_case
+from rotor_exudyn.multibody.formulation import MultibodySolverSettings
 from rotor_exudyn.run import build_formulation
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "uh60a"
@@ -120,8 +121,8 @@ def main(argv=None) -> None:
     fem = FemFormulation(rotor, FemInputs(airloads=flight_airloads(flight), damper_force_N=damper_force(flight)),
                          flight.spec.damping, settings, FemSolverSettings(modes=args.modes))
     revolution_map = fem.revolution_map(target)
-    blade = build_formulation("multibody", rotor, flight, settings, 1)
-    blade._simulation.timeIntegration.generalizedAlpha.spectralRadius = args.spectral_radius
+    blade = build_formulation("multibody", rotor, flight, settings, 1,
+                              multibody_solver=MultibodySolverSettings(spectral_radius=args.spectral_radius))
     accelerator = variant(args.broyden, args.write_above)(blade, [revolution_map], args.slow)
     pairs = [m for m in accelerator.multipliers if m.imag >= 0.0][:6]
     print(f"modal FEM's one-revolution map in {revolution_map.wall_s:.1f} s; multipliers |mu| (cycles/rev): "

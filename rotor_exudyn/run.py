@@ -113,16 +113,17 @@ def run_flight(rotor_case: RotorCase | str | Path, flight: FlightCase | str | Pa
             raise ValueError(f"the swashplate couples the multibody rotor, not the {formulation} formulation")
         check_rotor_case(swashplate.params, rotor_case)
         blades = rotor_case.rotor.blades
+    corrected = settings.periodic_method == "newton-picard"
+    if corrected and formulation != "multibody":
+        raise ValueError(f"newton-picard corrects the multibody formulation, not the {formulation} formulation")
+    if corrected and swashplate is not None:
+        # Measured on 9017 at 75 kg: converged after 18 revolutions, but the blades still differed
+        # (3 and 5/rev servo loads 3-5 % of the 4/rev, the march 0.3 %): the plate, which the
+        # blade's map does not know, couples the blades' corrections (docs/periodic_solution.md).
+        raise ValueError("newton-picard does not yet correct the rotor on the swashplate")
     model = build_formulation(formulation, rotor_case, flight, settings, blades, swashplate)
     target = TrimTarget.from_controls(flight.spec.controls)
-
-    accelerator = None
-    if settings.periodic_method == "newton-picard":
-        try:
-            accelerator = newton_picard(model, rotor_case, flight, settings, target)
-        except ValueError as error:   # a case the modal FEM cannot model, or more than one blade
-            raise CaseError(rotor_case.source, "", f"{error} (--periodic newton-picard needs the modal FEM of the same "
-                            f"blade; flight case {flight.spec.source})") from error
+    accelerator = newton_picard(model, rotor_case, flight, settings, target) if corrected else None
 
     def finished(solution: FlightSolution) -> FlightRun:
         servo = getattr(model, "last_servo_loads", None)
@@ -151,12 +152,15 @@ def check_thrust(flight: FlightCase, enforce: bool = True, margin: float = THRUS
 
 
 def build_formulation(name: str, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings, blades: int,
-                      swashplate: SwashplateCoupling | None = None):
-    """The named formulation's model of ``rotor_case`` driven by ``flight``'s inputs."""
+                      swashplate: SwashplateCoupling | None = None, multibody_solver: MultibodySolverSettings | None = None):
+    """The named formulation's model of ``rotor_case`` driven by ``flight``'s inputs.
+
+    ``multibody_solver`` None: Exudyn's settings of the periodic method (``settings.periodic_method``).
+    """
     if name not in FORMULATIONS:
         raise ValueError(f"unknown formulation {name!r}: one of {', '.join(FORMULATIONS)}")
     try:
-        return _build(name, rotor_case, flight, settings, blades, swashplate)
+        return _build(name, rotor_case, flight, settings, blades, swashplate, multibody_solver)
     except CaseError:
         raise
     except ValueError as error:
@@ -166,7 +170,7 @@ def build_formulation(name: str, rotor_case: RotorCase, flight: FlightCase, sett
 
 
 def _build(name: str, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings, blades: int,
-           swashplate: SwashplateCoupling | None = None):
+           swashplate: SwashplateCoupling | None = None, multibody_solver: MultibodySolverSettings | None = None):
     if name in ("fem", "modal"):
         if blades != 1:
             raise ValueError(f"the {name} formulation models one blade in the rotating frame, not {blades}")
@@ -176,24 +180,22 @@ def _build(name: str, rotor_case: RotorCase, flight: FlightCase, settings: Fligh
     model = build_rotor(rotor_case, MultibodyOptions(damping=flight.spec.damping), blades=blades, swashplate=swashplate)
     control = PitchLinkControl() if swashplate is None else ServoControl()
     inputs = BladeInputs(control=control, damper_force_N=damper_force(flight), airloads=flight_airloads(flight))
-    corrected = settings.periodic_method == "newton-picard"
-    solver = MultibodySolverSettings(spectral_radius=NEWTON_PICARD_SPECTRAL_RADIUS) if corrected else MultibodySolverSettings()
-    return MultibodyFormulation(model, inputs, settings, solver)
+    if multibody_solver is None:
+        corrected = settings.periodic_method == "newton-picard"
+        multibody_solver = MultibodySolverSettings(spectral_radius=NEWTON_PICARD_SPECTRAL_RADIUS) if corrected else MultibodySolverSettings()
+    return MultibodyFormulation(model, inputs, settings, multibody_solver)
 
 
-def newton_picard(model, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings, target: TrimTarget) -> NewtonPicard:
+def newton_picard(model: MultibodyFormulation, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings,
+                  target: TrimTarget) -> NewtonPicard:
     """The Newton-Picard corrector of a multibody rotor, with the modal FEM's one-revolution map
     of the same blade and flight from each blade's azimuth."""
-    if not isinstance(model, MultibodyFormulation):
-        raise ValueError("--periodic newton-picard corrects the multibody formulation")
-    if model.model.swashplate is not None:
-        # Measured on 9017 at 75 kg: converged after 18 revolutions, but the blades still differed
-        # (3 and 5/rev servo loads 3-5 % of the 4/rev, the march 0.3 %): the plate, which the
-        # blade's map does not know, couples the blades' corrections (docs/periodic_solution.md).
-        raise ValueError("--periodic newton-picard does not yet correct the rotor on the swashplate")
-    fem = FemFormulation(rotor_case, FemInputs(airloads=flight_airloads(flight), damper_force_N=damper_force(flight)),
-                         flight.spec.damping, replace(settings, progress=False), FemSolverSettings(modes=MODAL_MODES))
-    maps = [fem.revolution_map(target, blade.azimuth_offset_rad) for blade in model.model.blades]
+    try:
+        fem = build_formulation("modal", rotor_case, flight, replace(settings, progress=False), 1)
+    except CaseError as error:   # a blade the modal FEM cannot model has no map to correct with
+        raise CaseError(error.path, error.where, f"{error.problem}: --periodic newton-picard corrects the blade with "
+                        "the modal FEM's one-revolution map") from error
+    maps = fem.revolution_maps(target, [blade.azimuth_offset_rad for blade in model.model.blades])
     return NewtonPicard(model, maps)
 
 

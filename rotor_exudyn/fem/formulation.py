@@ -217,7 +217,8 @@ class RevolutionMap:
     pitch_control : (3, 3) d(root-pitch harmonics) / d(control angles)
     basis : (N, n) mass-normalised modal basis; mass : (N, N) mass matrix, so that a change of the
         full DOF vector dq has the modal coordinates basis^T mass dq
-    wall_s : wall time, harmonic balance included [s]
+    wall_s : wall time [s]; of a set of maps (``revolution_maps``) the first also holds the
+        shared harmonic balance
     """
 
     monodromy: np.ndarray
@@ -515,6 +516,19 @@ class FemFormulation:
         loads = self._loads_on_grid(q, q_dot, self._periodic_control(psi))
         return HarmonicBalanceResult(loads, self._controls.copy(), iteration, change, time.perf_counter() - start, eta, rates)
 
+    def revolution_maps(self, target: TrimTarget, start_azimuths_rad=(0.0,), relative_step: float = 1e-3,
+                        control_step_rad: float = 1e-4) -> tuple[RevolutionMap, ...]:
+        """The one-revolution maps from each of ``start_azimuths_rad`` (on the step grid) about the
+        trimmed periodic state of one harmonic balance (``revolution_map``)."""
+        start = time.perf_counter()
+        periodic = self.harmonic_balance(target)
+        mass = linearise(self.model, self.steady).mass
+        maps = []
+        for azimuth in start_azimuths_rad:
+            maps.append(self._revolution_map(periodic, mass, azimuth, relative_step, control_step_rad, start))
+            start = time.perf_counter()
+        return tuple(maps)
+
     def revolution_map(self, target: TrimTarget, start_azimuth_rad: float = 0.0, relative_step: float = 1e-3,
                        control_step_rad: float = 1e-4) -> RevolutionMap:
         """The one-revolution map from ``start_azimuth_rad`` (on the step grid) about the trimmed
@@ -525,8 +539,10 @@ class FemFormulation:
         each control by ``control_step_rad``; one HHT revolution from each state, after the ramp.
         The march is left where the last of them ended (a formulation to be discarded or restarted).
         """
-        start = time.perf_counter()
-        periodic = self.harmonic_balance(target)
+        return self.revolution_maps(target, (start_azimuth_rad,), relative_step, control_step_rad)[0]
+
+    def _revolution_map(self, periodic: HarmonicBalanceResult, mass: np.ndarray, start_azimuth_rad: float,
+                        relative_step: float, control_step_rad: float, start: float) -> RevolutionMap:
         z_0 = periodic.state_at(start_azimuth_rad)
         n = z_0.size // 2
         t_0 = self.period_s * np.ceil(self.settings.ramp_revolutions) + start_azimuth_rad / self.omega
@@ -548,9 +564,7 @@ class FemFormulation:
         controls = periodic.controls
         monodromy, pitch_state = central(np.diag(steps), lambda move: (z_0 + move, controls))
         control, pitch_control = central(control_step_rad * np.eye(3), lambda move: (z_0, controls + move))
-        system = self._modal
-        mass = linearise(self.model, self.steady).mass
-        return RevolutionMap(monodromy, control, pitch_state, pitch_control, system.basis, mass, time.perf_counter() - start)
+        return RevolutionMap(monodromy, control, pitch_state, pitch_control, self._modal.basis, mass, time.perf_counter() - start)
 
     def _periodic_control(self, psi: np.ndarray) -> np.ndarray:
         theta_0, theta_1c, theta_1s = self._controls
