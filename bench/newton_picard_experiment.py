@@ -4,7 +4,8 @@ reference march, revolution by revolution (docs/periodic_solution.md).
 The pipeline's method (``rotor_exudyn.flight.newton_picard``, ``--periodic newton-picard``) with
 what can be varied: the multipliers solved for (``--slow``), the settling revolutions, the modal
 FEM's mode count, secant (Broyden) updates of the FEM's Jacobian from the blade's own revolutions,
-writing only corrections above a size, and the blade's generalized-alpha spectral radius. Every
+writing only corrections above a size, the blade's generalized-alpha spectral radius, and a restart
+of the integrator with accelerations consistent with the corrected state. Every
 revolution is compared with a reference march at the same spectral radius (periodicity tolerance
 1e-6, trimmed to 1e-3 deg), read from ``--reference`` or computed and written there (about 2.5
 minutes).
@@ -18,6 +19,7 @@ import pickle
 import time
 from pathlib import Path
 
+import exudyn as exu
 import numpy as np
 
 from bench_periodic import errors, reference_march
@@ -82,6 +84,22 @@ def variant(broyden: bool, write_above: float):
     return type("VariantNewtonPicard", (NewtonPicard,), {"corrector": corrector})
 
 
+def restart_with_consistent_accelerations(formulation) -> None:
+    """Restart Exudyn's integrator from the present (corrected) state with accelerations consistent
+    with it: the state becomes the system's initial state and the solver recomputes its initial
+    accelerations (and generalized-alpha's algorithmic accelerations with them)."""
+    solver, simulation, mbs = formulation._solver, formulation._simulation, formulation.model.mbs
+    data, current, initial = mbs.systemData, exu.ConfigurationType.Current, exu.ConfigurationType.Initial
+    t = float(solver.it.currentTime)
+    data.SetODE2Coordinates(data.GetODE2Coordinates(current), initial)
+    data.SetODE2Coordinates_t(data.GetODE2Coordinates_t(current), initial)
+    data.SetAECoordinates(data.GetAECoordinates(current), initial)
+    data.SetTime(t, initial)
+    solver.InitializeSolverInitialConditions(mbs, simulation)
+    solver.it.currentTime = t
+    data.SetTime(t, current)
+
+
 def reference_loads(counter: str, spectral_radius: float, path: Path | None):
     if path is not None and path.exists():
         return pickle.loads(path.read_bytes())
@@ -111,6 +129,8 @@ def main(argv=None) -> None:
     parser.add_argument("--write-above", type=float, default=0.0, help="write only corrections larger than this")
     parser.add_argument("--spectral-radius", type=float, default=SPECTRAL_RADIUS,
                         help=f"generalized-alpha rho_infinity of the blade and of the reference [{SPECTRAL_RADIUS}]")
+    parser.add_argument("--consistent-accelerations", action="store_true",
+                        help="restart the integrator with consistent accelerations after every correction")
     parser.add_argument("--reference", type=Path, default=None, help="pickle of the reference loads (read or written)")
     args = parser.parse_args(argv)
     rotor, flight = load_case(DATA / "blade.toml"), load_flight_case(DATA / f"c{args.counter}" / "case.toml")
@@ -149,6 +169,8 @@ def main(argv=None) -> None:
             line += f"; correction {np.linalg.norm(accelerator.blades[0].last_correction):.2e}"
         elif revolution >= settings.ramp_revolutions:
             controls = controls + np.linalg.solve(jacobian, goal - pitch)
+        if nominal and args.consistent_accelerations:
+            restart_with_consistent_accelerations(blade)
         print(line, flush=True)
     print(f"multibody: {time.perf_counter() - start:.1f} s")
 

@@ -1,6 +1,7 @@
 """Flap and lag damping distributed along the span (rotor_exudyn.flight.damping) on the multibody blade.
 
 Checks: the rigid flap mode gets the stated damping ratio (free decay, against the case's ratio);
+the span-damper loads equal Exudyn's implicit connectors' and damp the velocity relative to the hub;
 a blade at rest in the rotating frame feels no damping force; and, the reason the damping is
 distributed, the moments about the feathering axis at the root balance harmonic by harmonic.
 """
@@ -9,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import exudyn as exu
+import exudyn.itemInterface as eii
 
 from rotor_exudyn.analysis.harmonics import harmonics
 from rotor_exudyn.flight import FlightSettings, TrimTarget, solve_flight
@@ -17,7 +19,9 @@ from rotor_exudyn.inputs import load_case
 from rotor_exudyn.inputs.damping import DampingSpec
 from rotor_exudyn.multibody.formulation import MultibodyFormulation
 from rotor_exudyn.multibody.loads import BladeInputs, PitchLinkControl
+from rotor_exudyn.flight.periodicity import complex_harmonics, periodic_change
 from rotor_exudyn.multibody.rotor import MultibodyOptions, build_rotor
+from rotor_exudyn.multibody.span_damping import SpanDamping
 
 DATA = Path(__file__).parent / "data"
 OMEGA = 27.0
@@ -156,23 +160,21 @@ def test_moments_about_the_feathering_axis_balance_harmonic_by_harmonic(trimmed_
     assert np.abs(balance.amplitude).max() < 1e-3 * scale, (balance.amplitude / scale)
 
 
-def test_a_blade_at_rest_in_the_rotating_frame_feels_no_span_damper_force(trimmed_cyclic, tmp_path):
-    # Steady collective state of the same blade: every span damper force is zero, although each
-    # node sits centimetres from its hub point (the transport term Omega x d is compensated).
+def test_a_blade_at_rest_in_the_rotating_frame_feels_no_span_damper_force(tmp_path):
+    # Steady collective state of the test blade: every span damper force is zero, although each
+    # node moves through space at Omega r (the damper sees the velocity relative to the hub).
     case = load_case(articulated_case(tmp_path))
     model = build_rotor(case, MultibodyOptions(damping=DampingSpec(flap_ratio=0.04, lag_ratio=0.05)))
     inputs = BladeInputs(PitchLinkControl(), airloads=_SteadyAirloads())
     settings = FlightSettings(max_revolutions=40, progress=False)
     solution = solve_flight(MultibodyFormulation(model, inputs, settings), TrimTarget(np.radians(8.0), 0.0, 0.0), settings)
     assert solution.converged
-    mbs, blade = model.mbs, model.blades[0]
-    c_lag = 0.05 * blade.span_lag_unit_N_s_per_m
-    forces = np.array([mbs.GetObjectOutput(d, exu.OutputVariableType.ForceLocal) for d in blade.span_dampers])
-    offsets = np.array([np.linalg.norm(mbs.GetObjectOutput(d, exu.OutputVariableType.DisplacementLocal)) for d in blade.span_dampers])
-    uncompensated = c_lag * OMEGA * offsets
-    assert uncompensated.max() > 10.0   # what the tangential damper would feel without the correction [N]
-    # Measured 1.2e-3: the blade is at rest only to the march's periodicity tolerance (2e-3).
-    assert np.abs(forces).max() < 5e-3 * uncompensated.max(), np.abs(forces).max() / uncompensated.max()
+    span = model.blades[0].span_damping
+    forces = np.array([model.mbs.GetLoadParameter(load, "loadVector") for load in span.loads])
+    transport = span.lag_N_s_per_m * OMEGA * np.linalg.norm(span.reference_m[:, :2], axis=1)
+    assert transport.max() > 500.0   # what the tangential damper would feel on the absolute velocity [N]
+    # Measured 2.8e-5: the blade is at rest only to the march's periodicity tolerance (2e-3).
+    assert np.abs(forces).max() < 1e-4 * transport.max(), np.abs(forces).max() / transport.max()
 
 
 class _SteadyAirloads:
@@ -200,3 +202,87 @@ def test_flap_damping_changes_the_root_flapping_and_leaves_the_loads_on_counter_
         a, b = getattr(light.loads, kind), getattr(nominal.loads, kind)
         group = np.ptp(b, axis=1).max()
         assert np.abs(np.ptp(a, axis=1) - np.ptp(b, axis=1)).max() < 0.08 * group, kind
+
+
+class _OneNode:
+    """Just enough of an Exudyn system for ``SpanDamping.locate``: one node at ODE2 index 0."""
+
+    @staticmethod
+    def GetNodeODE2Index(node):
+        return 0
+
+
+def _one_node_damper(position_m) -> SpanDamping:
+    radial = np.array([position_m[0], position_m[1], 0.0]) / np.hypot(*position_m[:2])
+    span = SpanDamping(nodes=(0,), loads=(0,), reference_m=np.array([position_m]), tangential=np.cross([0.0, 0.0, 1.0], radial)[None],
+                       flap_unit_N_s_per_m=np.array([300.0]), lag_unit_N_s_per_m=np.array([200.0]))
+    span.locate(_OneNode())
+    span.set_ratios(0.5, 2.0)   # c_flap 150, c_lag 400 N s/m
+    return span
+
+
+def test_a_span_damper_damps_the_velocity_relative_to_the_hub_along_the_tangent_and_the_shaft():
+    span = _one_node_damper([3.0, 4.0, 0.1])
+    angle = np.radians(30.0)
+    turn = np.array([[np.cos(angle), -np.sin(angle), 0.0], [np.sin(angle), np.cos(angle), 0.0], [0.0, 0.0, 1.0]])
+    r = turn @ np.array([3.0, 4.0, 0.1])
+    spin = np.array([0.0, 0.0, OMEGA])
+    v, a = np.cross(spin, r), np.cross(spin, np.cross(spin, r))
+    q = r - np.array([3.0, 4.0, 0.1])
+    # Carried round by the hub: no force, also after the prediction over a step (h (a - Omega x v) = 0).
+    assert np.abs(span.forces(q, v, a, angle, OMEGA, 6.5e-4)).max() < 1e-9
+    # Moving relative to the hub: -c_lag u_t along the hub's tangent at the node, -c_flap u_z along the shaft.
+    tangent = turn @ span.tangential[0]
+    u = 0.7 * tangent + 0.3 * (turn @ np.array([0.6, 0.8, 0.0])) - 0.2 * np.array([0.0, 0.0, 1.0])
+    force = span.forces(q, v + u, a, angle, OMEGA, 0.0)[0]
+    assert np.allclose(force, -400.0 * 0.7 * tangent + 150.0 * 0.2 * np.array([0.0, 0.0, 1.0]), rtol=0.0, atol=1e-12)
+
+
+def _add_hub_point_dampers(model) -> None:
+    """The span dampers as Exudyn's implicit connectors instead: from a hub point at each node's
+    reference position to the node, in the node's (radial, tangential, shaft) hub frame, with a
+    tangential stiffness -c_lag Omega per radial displacement that removes the transport term
+    Omega x d of the connector's velocity difference (d the node's offset from its hub point)."""
+    mbs, span = model.mbs, model.blades[0].span_damping
+    hub_body = next(i for i in range(mbs.systemData.NumberOfObjects())
+                    if int(mbs.GetObject(i).get("nodeNumber", -1)) == int(model.hub_node))
+    for node, position, c_flap, c_lag in zip(span.nodes, span.reference_m, span.flap_N_s_per_m, span.lag_N_s_per_m):
+        radial = np.array([position[0], position[1], 0.0]) / np.hypot(*position[:2])
+        frame = np.column_stack([radial, np.cross([0.0, 0.0, 1.0], radial), [0.0, 0.0, 1.0]])
+        hub_point = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=hub_body, localHT=exu.HT(rotation=frame, translation=position)))
+        stiffness, damping = np.zeros((6, 6)), np.zeros((6, 6))
+        damping[1, 1], damping[2, 2], stiffness[1, 0] = c_lag, c_flap, -c_lag * OMEGA
+        mbs.AddObject(eii.ObjectConnectorRigidBodySpringDamper(
+            markerNumbers=[hub_point, mbs.AddMarker(eii.MarkerNodeRigid(nodeNumber=node))], stiffness=stiffness, damping=damping))
+    span.flap_unit_N_s_per_m = span.lag_unit_N_s_per_m = np.zeros(len(span.nodes))   # the loads off, settling included
+    span.set_ratios(0.0, 0.0)
+    mbs.Assemble()
+
+
+def test_the_span_damper_loads_give_the_loads_of_implicit_hub_point_connectors(tmp_path):
+    # The same blade, harmonic airloads, fixed controls, 12 revolutions from the same start: the
+    # loads with the explicit span-damper loads against Exudyn's implicit connectors. The damping
+    # sets the 1/rev flap response (4 % flap, 5 % lag, near flap resonance).
+    case = load_case(articulated_case(tmp_path))
+    damping = DampingSpec(flap_ratio=0.04, lag_ratio=0.05, structural_ratio=0.01)
+    settings = FlightSettings(progress=False)
+    runs = []
+    for implicit in (False, True):
+        model = build_rotor(case, MultibodyOptions(damping=damping))
+        if implicit:
+            _add_hub_point_dampers(model)
+        inputs = BladeInputs(PitchLinkControl(), damper_force_N=lambda psi: 2000.0 * np.cos(psi), airloads=_HarmonicAirloads())
+        formulation = MultibodyFormulation(model, inputs, settings)
+        controls = formulation.initial_controls(TrimTarget(*np.radians([10.0, 2.0, -5.0])))
+        for _ in range(12):
+            loads = formulation.advance_revolution(controls, None)[0]
+        runs.append(loads)
+    explicit, implicit = runs
+    groups = explicit.signal_groups()
+    coefficients = [[complex_harmonics(row, 10) for row in loads.monitored()] for loads in runs]
+    difference = periodic_change(*coefficients, groups)
+    flap_1rev = harmonics(implicit.root_flap_rad, 1).amplitude[1]
+    assert flap_1rev > np.radians(0.5)   # the damping matters: a resonant 1/rev flapping
+    # Measured 4.0e-4 of the group scale, the start-up transient included (from the start-of-step
+    # state without the prediction over the step: 9.3e-3).
+    assert difference < 1e-3, difference

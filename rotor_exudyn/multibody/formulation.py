@@ -155,10 +155,8 @@ def _set_damping(model: RotorModel, settling_ratio: float | None) -> None:
     beta = stiffness_damping_factor(model.case, model.options)
     if settling_ratio is not None:
         beta += 2.0 * settling_ratio / (5.0 * omega)
+    model.set_span_damping(settling_ratio or 0.0)
     for blade in model.blades:
-        for damper, (stiffness, damping) in zip(blade.span_dampers, model.span_damping(blade, settling_ratio or 0.0)):
-            mbs.SetObjectParameter(damper, "stiffness", stiffness)
-            mbs.SetObjectParameter(damper, "damping", damping)
         for damper, unit in zip(blade.element_dampers, blade.element_damping_unit):
             mbs.SetObjectParameter(damper, "damping", beta * unit)
 

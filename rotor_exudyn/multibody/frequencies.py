@@ -414,10 +414,9 @@ def _switch_off_damping(model: RotorModel) -> None:
         mbs.SetObjectParameter(blade.bearing, "damping", np.zeros((6, 6)))
     if blade.pitch_link is not None:
         mbs.SetObjectParameter(blade.pitch_link, "damping", 0.0)
-    for damper in blade.element_dampers + blade.span_dampers:
+    for damper in blade.element_dampers:
         mbs.SetObjectParameter(damper, "damping", np.zeros((6, 6)))
-    for damper in blade.span_dampers:
-        mbs.SetObjectParameter(damper, "stiffness", np.zeros((6, 6)))
+    # The span dampers act only through the flight's pre-step function, which the free decay replaces.
 
 
 def rigid_hinge_frequencies(model: RotorModel) -> tuple[float, float]:

@@ -12,7 +12,10 @@ enforces equilibrium; every tabulated input is set to its value there:
   (``rotor_exudyn.flight.section_loads``, the conversion every formulation shares), evaluated at
   the elements' Gauss points and turned into consistent nodal forces and moments (linear shape
   functions of the 2-node element), applied as body-fixed (follower) loads in the deformed
-  section frames.
+  section frames,
+
+and, not tabulated, the span dampers' forces (``rotor_exudyn.multibody.span_damping``), from the
+state at the start of the step predicted to its end.
 
 Setting a load vector costs one Python call per node and step, never one per Newton iteration.
 """
@@ -24,6 +27,7 @@ from typing import Callable
 import numpy as np
 
 from rotor_exudyn.flight.section_loads import SectionAirloads, ramp_factor
+from rotor_exudyn.multibody.span_damping import apply_span_damping
 from rotor_exudyn.multibody.swashplate import update_swashplate
 
 GAUSS_POINTS = 3
@@ -112,6 +116,7 @@ def make_pre_step(model, inputs: BladeInputs, load_maps, observer=None, ramp_s: 
     mbs = model.mbs
     omega = model.case.rotor.omega_rad_s
     blades = model.blades
+    dampings, hub_angle = model.span_dampings, model.hub_angle_coordinate
     evaluators = [
         None if inputs.airloads is None else inputs.airloads.at_points(m.gauss_radius_m, m.qc_offset_m) for m in load_maps
     ]
@@ -130,6 +135,8 @@ def make_pre_step(model, inputs: BladeInputs, load_maps, observer=None, ramp_s: 
                 mbs.SetObjectParameter(blade.lag_damper, "force", factor * float(inputs.damper_force_N(psi)))
             if evaluate_airloads is not None:
                 _apply_airloads(mbs, blade, load_map, factor * evaluate_airloads(psi))
+        if dampings:
+            apply_span_damping(mbs, hub_angle, dampings, t)
         return True
 
     return pre_step

@@ -36,11 +36,12 @@ import exudyn as exu
 import exudyn.itemInterface as eii
 from exudyn.rigidBodyUtilities import RotationMatrix2EulerParameters
 
-from rotor_exudyn.flight.damping import RigidHingeModes, distributed_dampers, rigid_hinge_modes
+from rotor_exudyn.flight.damping import RigidHingeModes, rigid_hinge_modes
 from rotor_exudyn.inputs import RotorCase
 from rotor_exudyn.inputs.damping import DampingSpec
 from rotor_exudyn.multibody.beam import BeamHandles, add_beam, rigid_rotation_velocities
 from rotor_exudyn.multibody.blade import DEFAULT_SWEPT_ELEMENTS, blade_geometry, rotation_about_z
+from rotor_exudyn.multibody.span_damping import SpanDamping, add_span_damping
 from rotor_exudyn.multibody.swashplate import SwashplateCoupling, SwashplateHandles, add_swashplate
 from rotor_exudyn.swashplate.geometry import pitch_link_geometry
 
@@ -94,9 +95,7 @@ class BladeHandles:
     element_dampers: tuple[int, ...]
     element_damping_unit: tuple[np.ndarray, ...]   # per damper: damping matrix per unit beta [N m s/rad]
     bearing_damping: np.ndarray | None              # (6, 6) nominal bearing damping
-    span_dampers: tuple[int, ...]                   # one per node: distributed flap and lag damping
-    span_flap_unit_N_s_per_m: np.ndarray            # (n_nodes,) flap damper per unit damping ratio
-    span_lag_unit_N_s_per_m: np.ndarray             # (n_nodes,) lag damper per unit damping ratio
+    span_damping: SpanDamping | None                # distributed flap and lag damping (articulated roots)
 
 
 @dataclass(frozen=True)
@@ -113,14 +112,21 @@ class RotorModel:
     hinge_modes: RigidHingeModes     # rigid flap and lag modes about the hinge
     swashplate: SwashplateHandles | None = None   # the plate carrying the pitch links, if any
 
-    def span_damping(self, blade: BladeHandles, lag_extra_ratio: float = 0.0) -> list[tuple[np.ndarray, np.ndarray]]:
-        """(stiffness, damping) 6x6 of each span damper of ``blade``: the case's flap and lag
-        ratios, plus ``lag_extra_ratio`` of lag damping (settling); ``add_span_dampers``."""
+    @property
+    def hub_angle_coordinate(self) -> int:
+        """Index of the hub's rotation angle about the shaft in the ODE2 vector."""
+        return self.mbs.GetNodeODE2Index(self.hub_node) + 5
+
+    @property
+    def span_dampings(self) -> tuple[SpanDamping, ...]:
+        return tuple(blade.span_damping for blade in self.blades if blade.span_damping is not None)
+
+    def set_span_damping(self, lag_extra_ratio: float = 0.0) -> None:
+        """The case's flap and lag ratios on every blade's span dampers, plus ``lag_extra_ratio``
+        of lag damping (settling)."""
         damping = self.options.damping
-        omega = self.case.rotor.omega_rad_s
-        flap = damping.flap_ratio * blade.span_flap_unit_N_s_per_m
-        lag = (damping.lag_ratio + lag_extra_ratio) * blade.span_lag_unit_N_s_per_m
-        return [span_damper_matrices(c_flap, c_lag, omega) for c_flap, c_lag in zip(flap, lag)]
+        for span in self.span_dampings:
+            span.set_ratios(damping.flap_ratio, damping.lag_ratio + lag_extra_ratio)
 
 
 def build_rotor(case: RotorCase, options: MultibodyOptions = MultibodyOptions(), blades: int | None = None,
@@ -148,6 +154,9 @@ def build_rotor(case: RotorCase, options: MultibodyOptions = MultibodyOptions(),
                              "and control_stiffness_Nm_per_rad)")
         plate = add_swashplate(mbs, swashplate, [b.base_node for b in handles], [b.azimuth_offset_rad for b in handles])
     mbs.Assemble()
+    for blade in handles:
+        if blade.span_damping is not None:
+            blade.span_damping.locate(mbs)
     return RotorModel(mbs, case, options, hub_node, handles, i_flap, i_lag, modes, plate)
 
 
@@ -202,11 +211,10 @@ def _add_blade(mbs, case, options, hub_body, geometry_B, psi_k, modes: RigidHing
         for d in dampers
     )
     bearing_damping = None if bearing is None else np.asarray(mbs.GetObjectParameter(bearing, "damping"))
-    span = _add_span_dampers(mbs, case, options, hub_body, beam, modes)
     return BladeHandles(
         psi_k, beam, root_joint, bearing, pitch_link, base_node, base_constraint, lag_damper, node_forces, node_torques,
         moment_sensors, damper_sensors, force_sensors, root_sensor, link_sensor, root_frame_R, arm, horn_local, k_pl,
-        dampers, unit, bearing_damping, *span,
+        dampers, unit, bearing_damping, _add_span_damping(mbs, case, options, beam, modes),
     )
 
 
@@ -288,7 +296,7 @@ def _add_root(mbs, case, hub_body, beam, root_frame):
         eii.ObjectJointGeneric(markerNumbers=[hub_marker, root_marker], constrainedAxes=[1, 1, 1, int(lock_pitch), 0, 0])
     )
     # Only the bearing hardware's own dampers here: the flap and lag damping ratios of the flight
-    # case act along the span (``_add_span_dampers``), not as hinge dashpots.
+    # case act along the span (``multibody.span_damping``), not as hinge dashpots.
     stiffness = np.diag([0.0, 0.0, 0.0, pitch_spring, root.flap_spring_Nm_per_rad, root.lag_spring_Nm_per_rad])
     damping = np.diag([0.0, 0.0, 0.0, root.pitch_bearing_damper_Nms_per_rad, root.flap_damper_Nms_per_rad, root.lag_damper_Nms_per_rad])
     bearing = mbs.AddObject(
@@ -297,56 +305,20 @@ def _add_root(mbs, case, hub_body, beam, root_frame):
     return joint, bearing
 
 
-def _add_span_dampers(mbs, case, options, hub_body, beam, modes: RigidHingeModes):
-    """Flap and lag dampers distributed along the span (``rotor_exudyn.flight.damping``).
-
-    One ``ObjectConnectorRigidBodySpringDamper`` per node, from a hub point at the node's
-    reference position to the node, in a hub-fixed frame (radial, tangential, shaft) of that
-    node: damping c_lag along the tangent and c_flap along the shaft, lumped with the node's
-    share of the span. Exudyn's connector damps the velocity difference v_node - v_hub point
-    expressed in the hub frame, which for a node displaced by d from its hub point includes the
-    transport term Omega x d (measured: c Omega d_radial along the tangent for a node carried
-    rigidly 0.1 m outboard of its hub point). The stiffness entry -c_lag Omega (tangential force
-    from radial displacement) removes it, so the damper sees the velocity relative to the rotating
-    frame only, and a blade at rest in the rotating frame feels no damping force.
-
-    Returns the connectors and their flap and lag coefficients per unit damping ratio [N s/m].
-    """
-    count = len(beam.nodes)
+def _add_span_damping(mbs, case, options, beam, modes: RigidHingeModes) -> SpanDamping | None:
+    """Flap and lag dampers distributed along the span of an articulated blade
+    (``multibody.span_damping``), at the case's ratios."""
     if case.rotor.root != "articulated":
         if options.damping.flap_ratio > 0.0 or options.damping.lag_ratio > 0.0:
             raise ValueError("flap_ratio and lag_ratio damp the rigid hinge modes of an articulated blade; "
                              f"{case.source} has a {case.rotor.root} root")
-        return (), np.zeros(count), np.zeros(count)
-    omega, hinge = case.rotor.omega_rad_s, case.rotor.hinge_offset_m
+        return None
     if modes.lag_per_rev <= 0.0 and options.damping.lag_ratio > 0.0:
         raise ValueError("lag_ratio needs a rigid lag mode: the hinge offset and lag spring are zero")
-    positions = beam.geometry.node_positions_m
-    lengths = beam.geometry.element_lengths_m
-    share = 0.5 * (np.concatenate([[0.0], lengths]) + np.concatenate([lengths, [0.0]]))
-    radius = np.linalg.norm(positions[:, :2], axis=1)
-    flap_unit = distributed_dampers(radius, share, hinge, modes.inertia_kgm2, modes.flap_per_rev, omega, 1.0)
-    lag_unit = distributed_dampers(radius, share, hinge, modes.inertia_kgm2, modes.lag_per_rev, omega, 1.0)
-    damping = options.damping
-    dampers = []
-    for node, position, c_flap, c_lag in zip(beam.nodes, positions, damping.flap_ratio * flap_unit, damping.lag_ratio * lag_unit):
-        radial = np.array([position[0], position[1], 0.0]) / np.linalg.norm(position[:2])
-        frame = np.column_stack([radial, np.cross([0.0, 0.0, 1.0], radial), [0.0, 0.0, 1.0]])
-        # The connector acts in marker 0's frame: the hub point carries the node's (radial, tangential, shaft) frame.
-        hub_point = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=hub_body, localHT=exu.HT(rotation=frame, translation=position)))
-        node_marker = mbs.AddMarker(eii.MarkerNodeRigid(nodeNumber=node))
-        stiffness, damping_matrix = span_damper_matrices(c_flap, c_lag, omega)
-        dampers.append(mbs.AddObject(eii.ObjectConnectorRigidBodySpringDamper(
-            markerNumbers=[hub_point, node_marker], stiffness=stiffness, damping=damping_matrix)))
-    return tuple(dampers), flap_unit, lag_unit
-
-
-def span_damper_matrices(c_flap: float, c_lag: float, omega: float) -> tuple[np.ndarray, np.ndarray]:
-    """Stiffness and damping (6x6, local radial/tangential/shaft) of one span damper (``_add_span_dampers``)."""
-    stiffness, damping = np.zeros((6, 6)), np.zeros((6, 6))
-    damping[1, 1], damping[2, 2] = c_lag, c_flap
-    stiffness[1, 0] = -c_lag * omega
-    return stiffness, damping
+    span = add_span_damping(mbs, beam, case.rotor.hinge_offset_m, modes.inertia_kgm2, modes.flap_per_rev, modes.lag_per_rev,
+                            case.rotor.omega_rad_s)
+    span.set_ratios(options.damping.flap_ratio, options.damping.lag_ratio)
+    return span
 
 
 def _add_pitch_link(mbs, case, hub_body, root_node, to_R, geometry_B, on_plate: bool):
