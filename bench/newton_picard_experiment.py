@@ -67,6 +67,43 @@ class BroydenCorrector(BladeCorrector):
         return correction
 
 
+class SecantCorrector(BladeCorrector):
+    """A blade corrector that re-estimates each slow multiplier of the FEM's map from the blade's
+    own revolutions (a secant in every eigen-coordinate): the change of the residual between two
+    revolutions over the move of the start state, (mu_j - 1) = dy_j / dx_j, where the move is large
+    enough (``significant`` of the largest)."""
+
+    significant = 0.3
+
+    def __init__(self, *args):
+        super().__init__(*args)
+        self._fem_mu = self._mu.copy()
+        self._last = None
+        self.last_correction = None
+
+    def to_fixed_point(self):
+        residual, _ = super().to_fixed_point()
+        y = self._left @ residual
+        if self._last is not None:
+            last_y, moved, control_effect = self._last
+            dy = y - last_y - control_effect
+            ok = np.abs(moved) > self.significant * np.abs(moved).max()
+            estimate = 1.0 + dy[ok] / moved[ok]
+            # keep estimates inside the unit circle and near the FEM's (a leak is not a multiplier)
+            keep = (np.abs(estimate) < 0.97) & (np.abs(estimate - self._fem_mu[ok]) < 0.4)
+            mu = self._mu.copy()
+            mu[np.flatnonzero(ok)[keep]] = estimate[keep]
+            self._mu = mu
+        return residual, self.solve_slow(residual)
+
+    def correct(self, residual, to_fixed_point, control_angles_rad):
+        correction = super().correct(residual, to_fixed_point, control_angles_rad)
+        y = self._left @ residual
+        self._last = (y, y + self._left @ correction, self._left @ (self.map.control @ control_angles_rad))
+        self.last_correction = correction
+        return correction
+
+
 class ThresholdCorrector(BladeCorrector):
     """A blade corrector that writes only corrections larger than ``write_above``."""
 
@@ -78,9 +115,10 @@ class ThresholdCorrector(BladeCorrector):
             super().write(correction)
 
 
-def variant(broyden: bool, write_above: float):
+def variant(broyden: bool, write_above: float, secant: bool = False):
     """A NewtonPicard class with the experiment's blade corrector."""
-    corrector = BroydenCorrector if broyden else type("Threshold", (ThresholdCorrector,), {"write_above": write_above})
+    corrector = (BroydenCorrector if broyden else SecantCorrector if secant
+                 else type("Threshold", (ThresholdCorrector,), {"write_above": write_above}))
     return type("VariantNewtonPicard", (NewtonPicard,), {"corrector": corrector})
 
 
@@ -126,9 +164,13 @@ def main(argv=None) -> None:
     parser.add_argument("--settle", type=int, default=3, help="revolutions of settling damping first")
     parser.add_argument("--modes", type=int, default=10, help="modes of the modal FEM (plus its 2 static corrections)")
     parser.add_argument("--broyden", action="store_true", help="secant updates of the FEM's Jacobian")
+    parser.add_argument("--secant", action="store_true", help="re-estimate each slow multiplier from the blade's revolutions")
     parser.add_argument("--write-above", type=float, default=0.0, help="write only corrections larger than this")
     parser.add_argument("--spectral-radius", type=float, default=SPECTRAL_RADIUS,
                         help=f"generalized-alpha rho_infinity of the blade and of the reference [{SPECTRAL_RADIUS}]")
+    parser.add_argument("--newton-tolerance", type=float, default=MultibodySolverSettings.newton_relative_tolerance,
+                        help="Exudyn's relative Newton tolerance of the blade (the reference keeps the default) "
+                             f"[{MultibodySolverSettings.newton_relative_tolerance:g}]")
     parser.add_argument("--consistent-accelerations", action="store_true",
                         help="restart the integrator with consistent accelerations after every correction")
     parser.add_argument("--reference", type=Path, default=None, help="pickle of the reference loads (read or written)")
@@ -142,8 +184,9 @@ def main(argv=None) -> None:
                          flight.spec.damping, settings, FemSolverSettings(modes=args.modes))
     revolution_map = fem.revolution_map(target)
     blade = build_formulation("multibody", rotor, flight, settings, 1,
-                              multibody_solver=MultibodySolverSettings(spectral_radius=args.spectral_radius))
-    accelerator = variant(args.broyden, args.write_above)(blade, [revolution_map], args.slow)
+                              multibody_solver=MultibodySolverSettings(spectral_radius=args.spectral_radius,
+                                                                       newton_relative_tolerance=args.newton_tolerance))
+    accelerator = variant(args.broyden, args.write_above, args.secant)(blade, [revolution_map], args.slow)
     pairs = [m for m in accelerator.multipliers if m.imag >= 0.0][:6]
     print(f"modal FEM's one-revolution map in {revolution_map.wall_s:.1f} s; multipliers |mu| (cycles/rev): "
           + ", ".join(f"{abs(m):.3f} ({np.angle(m) / (2 * np.pi):+.3f})" for m in pairs))
