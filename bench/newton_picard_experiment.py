@@ -186,7 +186,7 @@ def main(argv=None) -> None:
     blade = build_formulation("multibody", rotor, flight, settings, 1,
                               multibody_solver=MultibodySolverSettings(spectral_radius=args.spectral_radius,
                                                                        newton_relative_tolerance=args.newton_tolerance))
-    accelerator = variant(args.broyden, args.write_above, args.secant)(blade, [revolution_map], args.slow)
+    accelerator = variant(args.broyden, args.write_above, args.secant)(blade, revolution_map, args.slow)
     pairs = [m for m in accelerator.multipliers if m.imag >= 0.0][:6]
     print(f"modal FEM's one-revolution map in {revolution_map.wall_s:.1f} s; multipliers |mu| (cycles/rev): "
           + ", ".join(f"{abs(m):.3f} ({np.angle(m) / (2 * np.pi):+.3f})" for m in pairs))
@@ -209,7 +209,7 @@ def main(argv=None) -> None:
         jacobian = blade.trim_jacobian(loads)
         if nominal:
             controls = controls + accelerator.finish_revolution(loads, target, jacobian).control_step
-            line += f"; correction {np.linalg.norm(accelerator.blades[0].last_correction):.2e}"
+            line += f"; correction {np.linalg.norm(accelerator.lead.last_correction):.2e}"
         elif revolution >= settings.ramp_revolutions:
             controls = controls + np.linalg.solve(jacobian, goal - pitch)
         if nominal and args.consistent_accelerations:

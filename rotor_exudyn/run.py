@@ -116,11 +116,6 @@ def run_flight(rotor_case: RotorCase | str | Path, flight: FlightCase | str | Pa
     corrected = settings.periodic_method == "newton-picard"
     if corrected and formulation != "multibody":
         raise ValueError(f"newton-picard corrects the multibody formulation, not the {formulation} formulation")
-    if corrected and swashplate is not None:
-        # Measured on 9017 at 75 kg: converged after 18 revolutions, but the blades still differed
-        # (3 and 5/rev servo loads 3-5 % of the 4/rev, the march 0.3 %): the plate, which the
-        # blade's map does not know, couples the blades' corrections (docs/periodic_solution.md).
-        raise ValueError("newton-picard does not yet correct the rotor on the swashplate")
     model = build_formulation(formulation, rotor_case, flight, settings, blades, swashplate)
     target = TrimTarget.from_controls(flight.spec.controls)
     accelerator = newton_picard(model, rotor_case, flight, settings, target) if corrected else None
@@ -189,14 +184,13 @@ def _build(name: str, rotor_case: RotorCase, flight: FlightCase, settings: Fligh
 def newton_picard(model: MultibodyFormulation, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings,
                   target: TrimTarget) -> NewtonPicard:
     """The Newton-Picard corrector of a multibody rotor, with the modal FEM's one-revolution map
-    of the same blade and flight from each blade's azimuth."""
+    of the same blade and flight from blade 1's azimuth (the other blades follow blade 1)."""
     try:
         fem = build_formulation("modal", rotor_case, flight, replace(settings, progress=False), 1)
     except CaseError as error:   # a blade the modal FEM cannot model has no map to correct with
         raise CaseError(error.path, error.where, f"{error.problem}: --periodic newton-picard corrects the blade with "
                         "the modal FEM's one-revolution map") from error
-    maps = fem.revolution_maps(target, [blade.azimuth_offset_rad for blade in model.model.blades])
-    return NewtonPicard(model, maps)
+    return NewtonPicard(model, fem.revolution_map(target, model.model.blades[0].azimuth_offset_rad))
 
 
 def check_consistent(rotor_case: RotorCase, flight: FlightCase) -> None:

@@ -264,7 +264,6 @@ def test_swashplate_options_that_cannot_work_are_input_errors(tmp_path, capsys, 
 @pytest.mark.parametrize("args, message", [
     (["--formulation", "fem"], "not --formulation fem"),
     (["--formulation", "modal"], "not --formulation modal"),
-    (["--swashplate"], "does not yet correct the rotor on the swashplate"),
 ])
 def test_newton_picard_on_what_it_cannot_correct_is_a_usage_error(tmp_path, capsys, args, message):
     code, err = run_cli(["run", "--periodic", "newton-picard", *args, "--out", tmp_path / "o"], capsys)

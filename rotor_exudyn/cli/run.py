@@ -63,8 +63,8 @@ def add_cli(commands) -> None:
     add_march_arguments(run)
     run.add_argument("--periodic", choices=PERIODIC_METHODS, default="march",
                      help="how the periodic state is found: march (settle, then march until periodic) or newton-picard "
-                          "(corrections from the modal FEM's one-revolution map; one multibody blade; "
-                          "docs/periodic_solution.md) [march]")
+                          "(corrections from the modal FEM's one-revolution map; the multibody formulation, with or without "
+                          "--swashplate; docs/periodic_solution.md) [march]")
     plate = run.add_argument_group("swashplate", "the four-blade rotor on the swashplate-servo subsystem (multibody only)")
     plate.add_argument("--swashplate", action="store_true",
                        help="put every blade's pitch link on the swashplate, trimmed by the three servo extensions; adds "
@@ -84,8 +84,6 @@ def _run(args) -> int:
     coupling = _swashplate(args)
     if args.periodic == "newton-picard" and args.formulation != "multibody":
         raise UsageError(f"--periodic newton-picard corrects the multibody formulation, not --formulation {args.formulation}")
-    if args.periodic == "newton-picard" and coupling is not None:
-        raise UsageError("--periodic newton-picard does not yet correct the rotor on the swashplate (docs/periodic_solution.md)")
     try:
         run = run_flight(args.blade, args.case, args.formulation, settings, check_thrust_weight=not args.allow_thrust_mismatch,
                          swashplate=coupling)

@@ -19,6 +19,14 @@ control step, and the difference between the fixed point and the present state i
 blade (``multibody.state``). Before, ``SETTLING_REVOLUTIONS`` revolutions with the settling damping
 take down the start-up, which is too large for a linear map.
 
+A rotor of identical blades has one periodic state, a fraction of a revolution apart from blade
+to blade: blade k at azimuth psi is where blade 1 was at psi. So only blade 1 (the lead) is
+corrected; after each revolution every other blade is set to the state the lead had when it passed
+that blade's azimuth during the revolution. Corrected one by one with the isolated blade's map, the
+four blades on the swashplate kept their differences, a slow mode of the plate-coupled rotor that
+map does not know (lateral servo 3/rev still 0.23 of its 4/rev after 21 revolutions, falling 0.8
+a revolution, measured); set from the lead, the differences follow the lead's own convergence.
+
 Sections turn about their own axis: a node's small rotation is dphi e_1 + (0, -dw', dv') in the
 blade's rotating frame, with e_1 the deformed section axis (reading it about the hub's x axis instead mixes the
 pitch into the flap slope: with 18 deg of pitch and 7 deg of lag a factor 2 on the tip flap
@@ -34,7 +42,7 @@ from rotor_exudyn.analysis.blade_loads import BladeLoads
 from rotor_exudyn.fem.formulation import RevolutionMap
 from rotor_exudyn.fem.mesh import DOFS_PER_NODE, INTERNAL_PER_ELEMENT, NODE_DOFS
 from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
-from rotor_exudyn.multibody.state import NodeStates, node_change, read_node_states, write_node_rotations
+from rotor_exudyn.multibody.state import NodeStates, node_change, read_node_states, write_node_rotations, write_node_states
 
 # Multipliers above this are solved for; the rest decay in the march (measured on 8534: 0.85 or
 # 0.7 leave modes of 0.69-0.78 that converge far slower; 0.3 or all 24 directions do not do better).
@@ -90,11 +98,11 @@ def node_fem_rotations(x: np.ndarray, nodes: int) -> np.ndarray:
 
 @dataclass(frozen=True)
 class NewtonPicardStep:
-    """What one correction did: the modal corrections written (one (2n,) per blade), the control
-    step (3,) in the rotor's control unit, and blade 1's root pitch predicted for the periodic
-    state (3,) [rad]."""
+    """What one correction did: the lead blade's modal correction written (2n,), the control step
+    (3,) in the rotor's control unit, and the lead's root pitch predicted for the periodic state
+    (3,) [rad]."""
 
-    corrections: tuple[np.ndarray, ...]
+    correction: np.ndarray
     control_step: np.ndarray
     predicted_pitch_rad: np.ndarray
 
@@ -155,38 +163,72 @@ class BladeCorrector:
         return np.concatenate([self._projection @ x, self._projection @ x_dot])
 
 
-class NewtonPicard:
-    """Corrections of every blade of a multibody rotor towards its periodic state (module doc).
+class BladeFollowers:
+    """The other blades of a rotor of identical blades (module doc): each is set, after every
+    revolution, to the lead blade's state recorded when the lead passed the follower's azimuth."""
 
-    ``maps[k]`` is the modal FEM's one-revolution map from blade k's azimuth offset. The trim
-    steps on blade 1's predicted pitch (the pipeline trims on blade 1); every blade's fixed point
-    moves with the control step through its own map. ``begin_revolution`` before each revolution
-    at nominal damping, ``finish_revolution`` after it.
+    def __init__(self, mbs, hub_node: int, lead, followers, steps_per_rev: int):
+        self._mbs, self._hub, self._lead, self._steps = mbs, hub_node, lead, steps_per_rev
+        self._at: dict[int, object] = {}
+        for blade in followers:
+            step = (blade.azimuth_offset_rad - lead.azimuth_offset_rad) / (2.0 * np.pi) * steps_per_rev
+            if abs(step - round(step)) > 1e-6:
+                raise ValueError(f"a blade {np.degrees(blade.azimuth_offset_rad):.4g} deg behind the lead is not on the "
+                                 f"{steps_per_rev}-step grid: the lead never passes its azimuth at a step")
+            self._at[int(round(step)) % steps_per_rev] = blade
+        self._recorded: dict[int, NodeStates] = {}
+
+    def observe(self, azimuth_deg: float) -> None:
+        """The formulation's per-step hook: ``azimuth_deg`` is the hub's at the end of the step,
+        the coordinates are still those of its start."""
+        start = (int(round(azimuth_deg / 360.0 * self._steps)) - 1) % self._steps
+        if start in self._at:
+            lead = self._lead
+            self._recorded[start] = read_node_states(self._mbs, self._hub, lead.beam.nodes, lead.azimuth_offset_rad)
+
+    def write(self) -> None:
+        if set(self._recorded) != set(self._at):
+            raise RuntimeError("the lead blade's states were not recorded at every follower's azimuth "
+                               "(observe was not called at every step of the revolution)")
+        for step, blade in self._at.items():
+            write_node_states(self._mbs, self._hub, blade.beam.nodes, self._recorded[step], blade.azimuth_offset_rad)
+        self._recorded = {}
+
+
+class NewtonPicard:
+    """Corrections of a multibody rotor towards its periodic state (module doc).
+
+    Blade 1 (the lead) is corrected with the modal FEM's one-revolution map from its azimuth at
+    the revolution boundaries, and the trim steps on its predicted pitch (the pipeline trims on
+    blade 1); every other blade is set to the lead's state at its azimuth (``BladeFollowers``).
+    ``begin_revolution`` before each revolution at nominal damping (it returns the per-step hook
+    that records the lead's states), ``finish_revolution`` after it.
     """
 
     settling_revolutions = SETTLING_REVOLUTIONS
     corrector = BladeCorrector
 
-    def __init__(self, formulation, maps, slow_multiplier: float = SLOW_MULTIPLIER):
+    def __init__(self, formulation, revolution_map: RevolutionMap, slow_multiplier: float = SLOW_MULTIPLIER):
         model = formulation.model
-        if len(maps) != len(model.blades):
-            raise ValueError(f"{len(maps)} one-revolution maps for {len(model.blades)} blades")
-        omega = model.case.rotor.omega_rad_s
-        self.blades = tuple(self.corrector(model.mbs, model.hub_node, blade, omega, revolution_map, slow_multiplier)
-                            for blade, revolution_map in zip(model.blades, maps))
-        self.multipliers = self.blades[0].multipliers
+        lead, *others = model.blades
+        self.lead = self.corrector(model.mbs, model.hub_node, lead, model.case.rotor.omega_rad_s, revolution_map, slow_multiplier)
+        self.followers = (BladeFollowers(model.mbs, model.hub_node, lead, others, formulation.settings.steps_per_rev)
+                          if others else None)
+        self.multipliers = self.lead.multipliers
 
-    def begin_revolution(self) -> None:
-        for blade in self.blades:
-            blade.begin_revolution()
+    def begin_revolution(self):
+        """Read the lead's start state; the per-step hook ``observe(azimuth_deg)`` for the
+        formulation, or None for a single blade."""
+        self.lead.begin_revolution()
+        return None if self.followers is None else self.followers.observe
 
     def finish_revolution(self, loads: BladeLoads, target: TrimTarget, trim_jacobian: np.ndarray) -> NewtonPicardStep:
-        """Write every blade's correction towards the periodic state; the control step."""
-        solved = [blade.to_fixed_point() for blade in self.blades]
-        first = self.blades[0].map
-        predicted = pitch_harmonics(loads.root_pitch_rad) + first.pitch_state @ solved[0][1]
+        """Write the lead's correction towards the periodic state and set the followers; the control step."""
+        residual, to_fixed_point = self.lead.to_fixed_point()
+        predicted = pitch_harmonics(loads.root_pitch_rad) + self.lead.map.pitch_state @ to_fixed_point
         step = np.linalg.solve(trim_jacobian, target.as_array() - predicted)
-        control_angles = np.linalg.solve(first.pitch_control, trim_jacobian @ step)
-        corrections = tuple(blade.correct(residual, to_fixed_point, control_angles)
-                            for blade, (residual, to_fixed_point) in zip(self.blades, solved))
-        return NewtonPicardStep(corrections, step, predicted)
+        control_angles = np.linalg.solve(self.lead.map.pitch_control, trim_jacobian @ step)
+        correction = self.lead.correct(residual, to_fixed_point, control_angles)
+        if self.followers is not None:
+            self.followers.write()
+        return NewtonPicardStep(correction, step, predicted)

@@ -83,7 +83,9 @@ class PeriodicAccelerator(Protocol):
 
     settling_revolutions: int
 
-    def begin_revolution(self) -> None: ...
+    def begin_revolution(self) -> Callable[[float], None] | None:
+        """Before a revolution; may return a hook the formulation calls at every step with the
+        azimuth [deg]."""
 
     def finish_revolution(self, loads: BladeLoads, target: TrimTarget, trim_jacobian: np.ndarray): ...
 
@@ -130,7 +132,7 @@ def solve_flight(formulation: Formulation, target: TrimTarget | None, settings: 
         on_azimuth = _live_progress(next_revolution, schedule, monitor, trim, start) if live else None
         accelerating = accelerator is not None and schedule.phase == "nominal"
         if accelerating:
-            accelerator.begin_revolution()
+            on_azimuth = _both(on_azimuth, accelerator.begin_revolution())
         try:
             loads = formulation.advance_revolution(controls, settling, on_azimuth)
         except FormulationFailure as failure:
@@ -192,6 +194,18 @@ def _accelerated_schedule(schedule: _Schedule, revolution: int, settling_revolut
         schedule.phase, schedule.phase_start = "nominal", revolution
         monitor.restart()
     return None if schedule.phase == "nominal" else settings.settling_damping_ratio
+
+
+def _both(first, second):
+    """One per-step hook calling both (either may be None)."""
+    if first is None or second is None:
+        return first or second
+
+    def on_azimuth(azimuth_deg: float) -> None:
+        first(azimuth_deg)
+        second(azimuth_deg)
+
+    return on_azimuth
 
 
 def _live_progress(revolution, schedule, monitor, trim, start):

@@ -13,6 +13,10 @@ straight where the multibody tip is swept), and the axial stiffness then rings f
 revolutions in the tip chord moment (measured: 5.5 % of its peak to peak after 12 revolutions,
 against 0.2 %; docs/periodic_solution.md).
 
+A whole state (``write_node_states``) is written where one blade of a rotor takes another's:
+identical blades, a fraction of a revolution apart, have the same periodic states at the same
+azimuth.
+
 The change is written to Exudyn's current and start-of-step configurations, so that the next step
 starts from it. Exudyn's generalized-alpha algorithmic accelerations cannot be set from Python and
 keep their values: the first step after a write is not exactly consistent, an error that the
@@ -113,6 +117,29 @@ def write_node_rotations(mbs, hub_node: int, nodes, rotations_rad: np.ndarray, r
         q[k + 3:k + 7] = new - reference[3:]
         q_t[k:k + 3] += velocity + np.cross(spin, displacement)
         q_t[k + 3:k + 7] = AngularVelocity2EulerParameters_t(angular, new)
+    for configuration in (CONFIGURATION.Current, CONFIGURATION.StartOfStep):
+        data.SetODE2Coordinates(list(q), configuration)
+        data.SetODE2Coordinates_t(list(q_t), configuration)
+
+
+def write_node_states(mbs, hub_node: int, nodes, states: NodeStates, azimuth_offset_rad: float = 0.0) -> None:
+    """Set ``nodes`` to ``states`` (``read_node_states``'s form, in their blade's rotating frame):
+    a whole state, not a change; the blade's other bodies (horn, c.g. masses) share its nodes."""
+    data = mbs.systemData
+    q = np.array(data.GetODE2Coordinates(CONFIGURATION.Current))
+    q_t = np.array(data.GetODE2Coordinates_t(CONFIGURATION.Current))
+    hub = blade_frame(mbs, hub_node, azimuth_offset_rad)
+    for i, node in enumerate(nodes):
+        k = mbs.GetNodeODE2Index(node)
+        reference = np.asarray(mbs.GetNodeParameter(node, "referenceCoordinates"))
+        if reference.size != 7:
+            raise ValueError(f"node {node}: expected an Euler-parameter rigid-body node (7 coordinates), got {reference.size}")
+        new = np.asarray(RotationMatrix2EulerParameters(hub @ states.rotations[i]))
+        new = new if new @ (reference[3:] + q[k + 3:k + 7]) >= 0.0 else -new
+        q[k:k + 3] = hub @ states.positions_m[i] - reference[:3]
+        q[k + 3:k + 7] = new - reference[3:]
+        q_t[k:k + 3] = hub @ states.velocities_m_s[i]
+        q_t[k + 3:k + 7] = AngularVelocity2EulerParameters_t(hub @ states.angular_velocities_rad_s[i], new)
     for configuration in (CONFIGURATION.Current, CONFIGURATION.StartOfStep):
         data.SetODE2Coordinates(list(q), configuration)
         data.SetODE2Coordinates_t(list(q_t), configuration)
