@@ -6,10 +6,16 @@ median of 5 timed revolutions after 2 untimed ones, for
 2. four blades on prescribed pitch-link heights,
 3. four blades on the 75 kg swashplate (``run --swashplate``). Target 0.6 s/rev.
 
-    .venv/bin/python bench/bench_swashplate_rotor.py
+With ``--periodic`` also the flight to periodic on the 75 kg plate with each periodic method
+(``rotor-exudyn run ... --swashplate --periodic``): revolutions, wall time, and the largest servo
+harmonic that is not a multiple of 4/rev over the largest that is (identical blades: 0). Target 10
+revolutions. About 2 minutes more.
+
+    .venv/bin/python bench/bench_swashplate_rotor.py [--periodic]
 """
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 from rotor_exudyn import swashplate as sp
@@ -41,7 +47,24 @@ def seconds_per_revolution(blades: int, swashplate: bool, revolutions: int = 5) 
     return time_revolutions(model, model.initial_controls(target), revolutions)
 
 
-def main() -> None:
+def periodic_runs() -> None:
+    from rotor_exudyn.run import run_flight
+
+    for method in ("march", "newton-picard"):
+        run = run_flight(DATA / "blade.toml", DATA / "c9017" / "case.toml", "multibody",
+                         FlightSettings(progress=False, periodic_method=method),
+                         swashplate=SwashplateCoupling(sp.load_parameters(), 75.0))
+        harmonics = run.servo_loads.harmonics().values()
+        four = max(h.amplitude[n] for h in harmonics for n in (4, 8, 12))
+        other = max(h.amplitude[n] for h in harmonics for n in range(1, 13) if n % 4)
+        print(f"to periodic, {method}: {run.solution.revolutions} revolutions (converged {run.solution.converged}), "
+              f"{run.solution.wall_s:.1f} s, other / 4n servo harmonics {other / four:.1e}   target 10 revolutions")
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--periodic", action="store_true", help="also run the flight to periodic with each method")
+    args = parser.parse_args(argv)
     for label, blades, swashplate in (("one blade, prescribed controls", 1, False),
                                       ("four blades, prescribed controls", 4, False),
                                       ("four blades on the 75 kg swashplate", 4, True)):
@@ -49,6 +72,8 @@ def main() -> None:
         target = "   target 0.6" if swashplate else ""
         print(f"{label}: {median:.3f} s/rev median of 5 ({fastest:.3f}-{slowest:.3f}; {iterations:.2f} Newton "
               f"iterations per step){target}")
+    if args.periodic:
+        periodic_runs()
 
 
 if __name__ == "__main__":
