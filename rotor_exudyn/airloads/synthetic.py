@@ -59,7 +59,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.optimize import brentq, root
 
 from rotor_exudyn.airloads import (
     CHORD,
@@ -523,6 +522,8 @@ def solve_trim(spec: FlightCaseSpec, synthetic: SyntheticSpec) -> Trim:
 
 def _balance_flapping(spec: FlightCaseSpec, synthetic: SyntheticSpec, tilt: float,
                       guess) -> np.ndarray:
+    from scipy.optimize import root   # here, not at import: scipy.optimize costs a third of a second of every start-up
+
     solution = root(lambda beta: _residual(spec, synthetic, (tilt, *beta))[1:], x0=guess,
                     method="hybr", options={"xtol": TRIM_XTOL})
     if not solution.success:
@@ -540,6 +541,8 @@ def _trim_in_bracket(spec: FlightCaseSpec, synthetic: SyntheticSpec, low: tuple,
         # order in which Brent's method visits the points.
         beta = _balance_flapping(spec, synthetic, tilt, low_beta)
         return _residual(spec, synthetic, (tilt, *beta))[0]
+
+    from scipy.optimize import brentq
 
     tilt = brentq(thrust_error, low_tilt, high_tilt, xtol=TRIM_XTOL, rtol=4.0 * np.finfo(float).eps)
     beta = _balance_flapping(spec, synthetic, tilt, low_beta)

@@ -4,7 +4,6 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
-import scipy.optimize
 
 from rotor_exudyn.swashplate.dynamics import RotationTerms, build_dynamics, natural_frequencies_per_rev
 from rotor_exudyn.swashplate.parameters import SwashplateParameters
@@ -50,6 +49,8 @@ def identify_gyration_ratio(params: SwashplateParameters, rotation_terms: Rotati
     def model(kappa: float) -> np.ndarray:
         trial = _with_gyration(params, kappa)
         return np.array([natural_frequencies_per_rev(build_dynamics(trial, m, rotation_terms)) for m in masses])
+
+    import scipy.optimize   # here, not at import: it costs a third of a second of every start-up
 
     fit = scipy.optimize.least_squares(lambda p: (model(p[0]) / quoted - 1.0).ravel(), [params.gyration_ratio],
                                        bounds=(1e-3, 10.0), xtol=1e-12, ftol=1e-12)
