@@ -4,8 +4,9 @@ reference march, revolution by revolution (docs/periodic_solution.md).
 The pipeline's method (``rotor_exudyn.flight.newton_picard``, ``--periodic newton-picard``) with
 what can be varied: the multipliers solved for (``--slow``), the settling revolutions, the modal
 FEM's mode count, secant (Broyden) updates of the FEM's Jacobian from the blade's own revolutions,
-writing only corrections above a size, the blade's generalized-alpha spectral radius, and a restart
-of the integrator with accelerations consistent with the corrected state. Every
+writing only corrections above a size, the blade's generalized-alpha spectral radius and Newton
+tolerance, a restart of the integrator with accelerations consistent with the corrected state,
+per-mode secant multipliers, and the trim started from the modal FEM's control angles. Every
 revolution is compared with a reference march at the same spectral radius (periodicity tolerance
 1e-6, trimmed to 1e-3 deg), read from ``--reference`` or computed and written there (about 2.5
 minutes).
@@ -164,6 +165,8 @@ def main(argv=None) -> None:
     parser.add_argument("--settle", type=int, default=3, help="revolutions of settling damping first")
     parser.add_argument("--modes", type=int, default=10, help="modes of the modal FEM (plus its 2 static corrections)")
     parser.add_argument("--broyden", action="store_true", help="secant updates of the FEM's Jacobian")
+    parser.add_argument("--fem-first-guess", action="store_true",
+                        help="start the trim from the modal FEM's trimmed control angles")
     parser.add_argument("--secant", action="store_true", help="re-estimate each slow multiplier from the blade's revolutions")
     parser.add_argument("--write-above", type=float, default=0.0, help="write only corrections larger than this")
     parser.add_argument("--spectral-radius", type=float, default=SPECTRAL_RADIUS,
@@ -193,6 +196,10 @@ def main(argv=None) -> None:
 
     goal = target.as_array()
     controls = np.array(blade.initial_controls(target), dtype=float)
+    if args.fem_first_guess:
+        # The FEM's trimmed control angles (at the control spring's base) through the horn kinematics.
+        fem_controls = fem.harmonic_balance(target).controls
+        controls = np.array(blade.initial_controls(TrimTarget(*fem_controls)), dtype=float)
     monitor = PeriodicityMonitor(settings.harmonics)
     start = time.perf_counter()
     for revolution in range(1, args.revolutions + 1):
