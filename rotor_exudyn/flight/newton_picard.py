@@ -173,8 +173,8 @@ class BladeFollowers:
         for blade in followers:
             step = (blade.azimuth_offset_rad - lead.azimuth_offset_rad) / (2.0 * np.pi) * steps_per_rev
             if abs(step - round(step)) > 1e-6:
-                raise ValueError(f"a blade {np.degrees(blade.azimuth_offset_rad):.4g} deg behind the lead is not on the "
-                                 f"{steps_per_rev}-step grid: the lead never passes its azimuth at a step")
+                raise ValueError(f"a blade {np.degrees(blade.azimuth_offset_rad - lead.azimuth_offset_rad):.4g} deg from the "
+                                 f"lead is off the {steps_per_rev}-step grid: the lead never passes its azimuth at a step")
             self._at[int(round(step)) % steps_per_rev] = blade
         self._recorded: dict[int, NodeStates] = {}
 
