@@ -6,7 +6,8 @@ what can be varied: the multipliers solved for (``--slow``), the settling revolu
 FEM's mode count, secant (Broyden) updates of the FEM's Jacobian from the blade's own revolutions,
 writing only corrections above a size, the blade's generalized-alpha spectral radius and Newton
 tolerance, a restart of the integrator with accelerations consistent with the corrected state,
-per-mode secant multipliers, and the trim started from the modal FEM's control angles. Every
+per-mode secant multipliers, the trim started from the modal FEM's control angles, and the settling
+damping ratio. Every
 revolution is compared with a reference march at the same spectral radius (periodicity tolerance
 1e-6, trimmed to 1e-3 deg), read from ``--reference`` or computed and written there (about 2.5
 minutes).
@@ -165,6 +166,8 @@ def main(argv=None) -> None:
     parser.add_argument("--settle", type=int, default=3, help="revolutions of settling damping first")
     parser.add_argument("--modes", type=int, default=10, help="modes of the modal FEM (plus its 2 static corrections)")
     parser.add_argument("--broyden", action="store_true", help="secant updates of the FEM's Jacobian")
+    parser.add_argument("--settling-ratio", type=float, default=FlightSettings.settling_damping_ratio,
+                        help=f"the settling damping ratio [{FlightSettings.settling_damping_ratio}]")
     parser.add_argument("--fem-first-guess", action="store_true",
                         help="start the trim from the modal FEM's trimmed control angles")
     parser.add_argument("--secant", action="store_true", help="re-estimate each slow multiplier from the blade's revolutions")
@@ -181,7 +184,7 @@ def main(argv=None) -> None:
     rotor, flight = load_case(DATA / "blade.toml"), load_flight_case(DATA / f"c{args.counter}" / "case.toml")
     target = TrimTarget.from_controls(flight.spec.controls)
     reference = reference_loads(args.counter, args.spectral_radius, args.reference)
-    settings = FlightSettings(progress=False)
+    settings = FlightSettings(progress=False, settling_damping_ratio=args.settling_ratio)
 
     fem = FemFormulation(rotor, FemInputs(airloads=flight_airloads(flight), damper_force_N=damper_force(flight)),
                          flight.spec.damping, settings, FemSolverSettings(modes=args.modes))
