@@ -190,7 +190,9 @@ def newton_picard(model: MultibodyFormulation, rotor_case: RotorCase, flight: Fl
     except CaseError as error:   # a blade the modal FEM cannot model has no map to correct with
         raise CaseError(error.path, error.where, f"{error.problem}: --periodic newton-picard corrects the blade with "
                         "the modal FEM's one-revolution map") from error
-    return NewtonPicard(model, fem.revolution_map(target, model.model.blades[0].azimuth_offset_rad))
+    blades, steps = model.model.blades, settings.steps_per_rev
+    passing = [int(round((b.azimuth_offset_rad - blades[0].azimuth_offset_rad) / (2.0 * np.pi) * steps)) % steps for b in blades[1:]]
+    return NewtonPicard(model, fem.revolution_map(target, blades[0].azimuth_offset_rad, passing_steps=passing))
 
 
 def check_consistent(rotor_case: RotorCase, flight: FlightCase) -> None:

@@ -205,7 +205,8 @@ def test_identical_blades_load_the_servos_at_4n_per_rev_only(periodic_run):
 @pytest.fixture(scope="module")
 def newton_picard_run():
     """The same flight with ``--periodic newton-picard``: blade 1 corrected with the modal FEM's
-    map, blades 2-4 set to blade 1's states at their azimuths after each revolution."""
+    map, blades 2-4 set to blade 1's states at their azimuths after each revolution, corrected
+    with the map's passing states."""
     from rotor_exudyn.run import run_flight
 
     return run_flight(DATA / "blade.toml", DATA / "c9017" / "case.toml", "multibody",
@@ -221,24 +222,24 @@ def _servo_harmonics(run):
 
 
 def test_newton_picard_on_the_plate_converges_with_identical_blades_to_the_marchs_loads(newton_picard_run, periodic_run):
-    """Newton-Picard on the rotor on the plate: periodic after 15 revolutions (the march: 26;
+    """Newton-Picard on the rotor on the plate: periodic after 14 revolutions (the march: 26;
     corrected one by one, the blades kept their differences: 3 and 5/rev servo loads 3-5 % of
     the 4/rev after 18). Against a march of 90 revolutions, Newton-Picard's loads of blade 1 are
-    within 1.8e-3 of the group scale, the march's within 2.4e-3 (measured)."""
+    within 2.1e-3 of the group scale, the march's within 2.4e-3 (measured)."""
     from rotor_exudyn.flight.periodicity import complex_harmonics, periodic_change
 
     run, march = newton_picard_run, periodic_run
     assert run.solution.converged and run.solution.revolutions <= 16
     harmonics, four, other = _servo_harmonics(run)
-    # Measured 4.3e-3 (the march 3.4e-3): blades 2-4 are blade 1 one revolution behind.
+    # Measured 3.7e-3 (the march 3.4e-3).
     assert other < 1e-2 * four
     ours, theirs = run.solution.loads[0], march.solution.loads[0]
     difference = periodic_change([complex_harmonics(r, 10) for r in theirs.monitored()],
                                  [complex_harmonics(r, 10) for r in ours.monitored()], theirs.signal_groups())
     # Measured 2.35e-3: each is within about 2e-3 of the long march, so up to their sum apart.
     assert difference < 5e-3, difference
-    # The 4/rev servo loads, the plate's sum of four blades: 338.6 / 34.8 / 179.1 N against the
-    # march's 335.6 / 34.7 / 180.0 N (forward / lateral / aft; 0.9 % of the largest).
+    # The 4/rev servo loads, the plate's sum of four blades: 333.2 / 34.6 / 177.9 N against the
+    # march's 335.6 / 34.7 / 180.0 N (forward / lateral / aft; 0.7 % of the largest).
     march_harmonics, march_four, _ = _servo_harmonics(march)
     for name, h in harmonics.items():
         assert abs(h.amplitude[4] - march_harmonics[name].amplitude[4]) < 2e-2 * march_four, name

@@ -22,7 +22,9 @@ take down the start-up, which is too large for a linear map.
 A rotor of identical blades has one periodic state, a fraction of a revolution apart from blade
 to blade: blade k at azimuth psi is where blade 1 was at psi. So only blade 1 (the lead) is
 corrected; after each revolution every other blade is set to the state the lead had when it passed
-that blade's azimuth during the revolution. Corrected one by one with the isolated blade's map, the
+that blade's azimuth during the revolution, plus what the lead's correction changes there (the map
+to the states passed at those steps, ``RevolutionMap.passing``: without it the followers lag one
+correction behind and the servo loads converge half as fast, measured). Corrected one by one with the isolated blade's map, the
 four blades on the swashplate kept their differences, a slow mode of the plate-coupled rotor that
 map does not know (lateral servo 3/rev still 0.23 of its 4/rev after 21 revolutions, falling 0.8
 a revolution, measured); set from the lead, the differences follow the lead's own convergence.
@@ -107,6 +109,15 @@ class NewtonPicardStep:
     predicted_pitch_rad: np.ndarray
 
 
+def write_modal_change(mbs, hub_node: int, nodes, azimuth_offset_rad: float, basis: np.ndarray, change: np.ndarray,
+                       axes: np.ndarray, omega_rad_s: float) -> None:
+    """Add the modal change (2n,) of the FEM's ``basis`` to a blade whose sections have ``axes``."""
+    n = change.size // 2
+    turns = frame_rotations(node_fem_rotations(basis @ change[:n], len(nodes)), axes)
+    rates = frame_rotations(node_fem_rotations(basis @ change[n:], len(nodes)), axes)
+    write_node_rotations(mbs, hub_node, nodes, turns, rates, omega_rad_s, azimuth_offset_rad)
+
+
 class BladeCorrector:
     """One blade's part (module doc): its map (from the blade's azimuth at the revolution
     boundaries), its state at the start of the revolution, its correction."""
@@ -147,11 +158,14 @@ class BladeCorrector:
 
     def write(self, correction: np.ndarray) -> None:
         """Add the modal change ``correction`` (2n,) to the blade at the end of the revolution."""
-        n = correction.size // 2
-        basis, nodes, axes = self.map.basis, len(self._nodes), self._end.axes
-        turns = frame_rotations(node_fem_rotations(basis @ correction[:n], nodes), axes)
-        rates = frame_rotations(node_fem_rotations(basis @ correction[n:], nodes), axes)
-        write_node_rotations(self._mbs, self._hub, self._nodes, turns, rates, self._omega, self._offset)
+        write_modal_change(self._mbs, self._hub, self._nodes, self._offset, self.map.basis, correction, self._end.axes, self._omega)
+
+    def passing_correction(self, step: int, to_fixed_point: np.ndarray, control_angles_rad: np.ndarray) -> np.ndarray:
+        """The change (2n,) from the state the revolution passed at ``step`` to the periodic one
+        there, for the fixed point ``to_fixed_point`` away at its start and the control step."""
+        state, control = self.map.passing[step]
+        moved = to_fixed_point + self.solve_slow(self.map.control @ control_angles_rad)
+        return state @ moved + control @ control_angles_rad
 
     def solve_slow(self, change: np.ndarray) -> np.ndarray:
         """(I - A)^-1 change in the slow subspace."""
@@ -165,7 +179,8 @@ class BladeCorrector:
 
 class BladeFollowers:
     """The other blades of a rotor of identical blades (module doc): each is set, after every
-    revolution, to the lead blade's state recorded when the lead passed the follower's azimuth."""
+    revolution, to the lead blade's state recorded when the lead passed the follower's azimuth
+    (and a correction of it)."""
 
     def __init__(self, mbs, hub_node: int, lead, followers, steps_per_rev: int):
         self._mbs, self._hub, self._lead, self._steps = mbs, hub_node, lead, steps_per_rev
@@ -186,12 +201,23 @@ class BladeFollowers:
             lead = self._lead
             self._recorded[start] = read_node_states(self._mbs, self._hub, lead.beam.nodes, lead.azimuth_offset_rad)
 
-    def write(self) -> None:
+    @property
+    def steps(self) -> tuple[int, ...]:
+        """The steps of a revolution at which the lead passes the followers' azimuths."""
+        return tuple(self._at)
+
+    def write(self, corrections=None, basis=None, omega_rad_s: float = 0.0) -> None:
+        """Set every follower to the lead's recorded state, plus ``corrections[step]`` (modal, of
+        the FEM's ``basis``) where given."""
         if set(self._recorded) != set(self._at):
             raise RuntimeError("the lead blade's states were not recorded at every follower's azimuth "
                                "(observe was not called at every step of the revolution)")
         for step, blade in self._at.items():
-            write_node_states(self._mbs, self._hub, blade.beam.nodes, self._recorded[step], blade.azimuth_offset_rad)
+            state = self._recorded[step]
+            write_node_states(self._mbs, self._hub, blade.beam.nodes, state, blade.azimuth_offset_rad)
+            if corrections is not None:
+                write_modal_change(self._mbs, self._hub, blade.beam.nodes, blade.azimuth_offset_rad, basis,
+                                   corrections[step], state.axes, omega_rad_s)
         self._recorded = {}
 
 
@@ -207,6 +233,7 @@ class NewtonPicard:
 
     settling_revolutions = SETTLING_REVOLUTIONS
     corrector = BladeCorrector
+    propagate = True
 
     def __init__(self, formulation, revolution_map: RevolutionMap, slow_multiplier: float = SLOW_MULTIPLIER):
         model = formulation.model
@@ -215,6 +242,7 @@ class NewtonPicard:
         self.followers = (BladeFollowers(model.mbs, model.hub_node, lead, others, formulation.settings.steps_per_rev)
                           if others else None)
         self.multipliers = self.lead.multipliers
+        self._omega = model.case.rotor.omega_rad_s
 
     def begin_revolution(self):
         """Read the lead's start state; the per-step hook ``observe(azimuth_deg)`` for the
@@ -230,5 +258,9 @@ class NewtonPicard:
         control_angles = np.linalg.solve(self.lead.map.pitch_control, trim_jacobian @ step)
         correction = self.lead.correct(residual, to_fixed_point, control_angles)
         if self.followers is not None:
-            self.followers.write()
+            if self.propagate and all(j in self.lead.map.passing for j in self.followers.steps):
+                corrections = {j: self.lead.passing_correction(j, to_fixed_point, control_angles) for j in self.followers.steps}
+                self.followers.write(corrections, self.lead.map.basis, self._omega)
+            else:
+                self.followers.write()
         return NewtonPicardStep(correction, step, predicted)
