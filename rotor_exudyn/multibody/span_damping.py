@@ -11,7 +11,8 @@ The forces are global nodal loads, set by the pre-step user function for the end
 the state at its start, predicted over the step h (r + h v, v + h a, hub angle + h Omega): the
 force is then second-order accurate in h, as the integrator is. Without the prediction (the
 start-of-step velocities) the periodic loads of counter 8534 moved by 3.8e-3 of the group scale
-(measured). Explicit damping is stable while c h / m << 1: below 1e-2 here, settling included.
+(measured). Explicit damping is stable while c h / m << 1: at most 0.018 here (the tip node with the
+settling lag damping; 0.003 in flap).
 
 Why not Exudyn connectors from hub points to the nodes, which are implicit: they couple every node
 to the hub's coordinates, which doubled the sparse LU factorisation and cost 20 % of a revolution
