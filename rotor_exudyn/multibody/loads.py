@@ -144,7 +144,7 @@ def make_pre_step(model, inputs: BladeInputs, load_maps, observer=None, ramp_s: 
 
 def _apply_airloads(mbs, blade, load_map: NodalLoadMap, section_loads: np.ndarray) -> None:
     """Consistent nodal loads from the section loads (3, n_gauss) at the Gauss points."""
-    nodal = load_map.weights @ section_loads.T
+    nodal = (load_map.weights @ section_loads.T).tolist()   # Python floats: no conversion per value
     for force, torque, (fy, fz, mx) in zip(blade.node_forces, blade.node_torques, nodal):
-        mbs.SetLoadParameter(force, "loadVector", [0.0, float(fy), float(fz)])
-        mbs.SetLoadParameter(torque, "loadVector", [float(mx), 0.0, 0.0])
+        mbs.SetLoadParameter(force, "loadVector", [0.0, fy, fz])
+        mbs.SetLoadParameter(torque, "loadVector", [mx, 0.0, 0.0])
