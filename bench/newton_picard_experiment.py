@@ -62,9 +62,13 @@ class BroydenCorrector(BladeCorrector):
             self._jacobian += np.outer(seen - self._jacobian @ moved, moved) / (moved @ moved)
         return residual, self.solve_slow(residual)
 
-    def correct(self, residual, to_fixed_point, control_angles_rad):
-        correction = super().correct(residual, to_fixed_point, control_angles_rad)
-        self._last = (residual, correction, self.map.control @ control_angles_rad)
+    def fixed_point_shift(self, control_angles_rad):
+        self._control_effect = self.map.control @ control_angles_rad
+        return super().fixed_point_shift(control_angles_rad)
+
+    def correct(self, residual, to_fixed_point, shift):
+        correction = super().correct(residual, to_fixed_point, shift)
+        self._last = (residual, correction, self._control_effect)
         self.last_correction = correction
         return correction
 
@@ -98,10 +102,14 @@ class SecantCorrector(BladeCorrector):
             self._mu = mu
         return residual, self.solve_slow(residual)
 
-    def correct(self, residual, to_fixed_point, control_angles_rad):
-        correction = super().correct(residual, to_fixed_point, control_angles_rad)
+    def fixed_point_shift(self, control_angles_rad):
+        self._control_effect = self.map.control @ control_angles_rad
+        return super().fixed_point_shift(control_angles_rad)
+
+    def correct(self, residual, to_fixed_point, shift):
+        correction = super().correct(residual, to_fixed_point, shift)
         y = self._left @ residual
-        self._last = (y, y + self._left @ correction, self._left @ (self.map.control @ control_angles_rad))
+        self._last = (y, y + self._left @ correction, self._left @ self._control_effect)
         self.last_correction = correction
         return correction
 

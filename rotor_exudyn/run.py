@@ -23,7 +23,7 @@ from rotor_exudyn.flight import (
     flight_airloads, solve_flight,
 )
 from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
-from rotor_exudyn.flight.newton_picard import SPECTRAL_RADIUS as NEWTON_PICARD_SPECTRAL_RADIUS, NewtonPicard
+from rotor_exudyn.flight.newton_picard import SPECTRAL_RADIUS as NEWTON_PICARD_SPECTRAL_RADIUS, NewtonPicard, follower_steps
 from rotor_exudyn.inputs import CaseError, RotorCase, load_case
 from rotor_exudyn.multibody.formulation import MultibodyFormulation, MultibodySolverSettings
 from rotor_exudyn.analysis.servo_loads import SERVOS, ServoLoads, write_servo_loads
@@ -190,8 +190,8 @@ def newton_picard(model: MultibodyFormulation, rotor_case: RotorCase, flight: Fl
     except CaseError as error:   # a blade the modal FEM cannot model has no map to correct with
         raise CaseError(error.path, error.where, f"{error.problem}: --periodic newton-picard corrects the blade with "
                         "the modal FEM's one-revolution map") from error
-    blades, steps = model.model.blades, settings.steps_per_rev
-    passing = [int(round((b.azimuth_offset_rad - blades[0].azimuth_offset_rad) / (2.0 * np.pi) * steps)) % steps for b in blades[1:]]
+    blades = model.model.blades
+    passing = follower_steps(blades, settings.steps_per_rev)
     return NewtonPicard(model, fem.revolution_map(target, blades[0].azimuth_offset_rad, passing_steps=passing))
 
 

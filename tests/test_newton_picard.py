@@ -10,6 +10,7 @@ from rotor_exudyn.analysis.harmonics import harmonics
 from rotor_exudyn.flight import FlightSettings, TrimTarget, solve_flight
 from rotor_exudyn.flight.newton_picard import BladeFollowers, fem_dofs, fem_rotations, frame_rotations, node_fem_rotations
 from rotor_exudyn.flight.periodicity import ZERO_SCALE, PeriodicityMonitor
+from rotor_exudyn.fem.mesh import DOFS_PER_NODE
 from rotor_exudyn.fem.model import build_model
 from rotor_exudyn.inputs import load_case
 from rotor_exudyn.multibody.state import node_change, read_node_states, write_node_rotations, write_node_states
@@ -84,11 +85,15 @@ def test_a_follower_blade_takes_the_lead_blades_state_at_its_azimuth(uh60a):
     model = rotor_model.model
     lead, _, third, _ = model.blades
     followers = BladeFollowers(model.mbs, model.hub_node, lead, model.blades[1:], 360)
+    # No correction on top of the lead's states: a zero modal change of a one-mode basis.
+    no_change = {step: np.zeros(2) for step in followers.steps}
+    basis = np.zeros((DOFS_PER_NODE * len(lead.beam.nodes), 1))
+    omega = model.case.rotor.omega_rad_s
     with pytest.raises(RuntimeError, match="not recorded"):
-        followers.write()
+        followers.write(no_change, basis, omega)
     rotor_model.advance_revolution(np.array(rotor_model.initial_controls(TrimTarget.from_controls(flight.spec.controls))),
                                    0.9, followers.observe)
-    followers.write()   # every follower's azimuth passed
+    followers.write(no_change, basis, omega)   # every follower's azimuth passed
     state = read_node_states(model.mbs, model.hub_node, lead.beam.nodes, lead.azimuth_offset_rad)
     write_node_states(model.mbs, model.hub_node, third.beam.nodes, state, third.azimuth_offset_rad)
     copy = read_node_states(model.mbs, model.hub_node, third.beam.nodes, third.azimuth_offset_rad)

@@ -217,8 +217,7 @@ class RevolutionMap:
     pitch_control : (3, 3) d(root-pitch harmonics) / d(control angles)
     basis : (N, n) mass-normalised modal basis; mass : (N, N) mass matrix, so that a change of the
         full DOF vector dq has the modal coordinates basis^T mass dq
-    wall_s : wall time [s]; of a set of maps (``revolution_maps``) the first also holds the
-        shared harmonic balance
+    wall_s : wall time [s], the harmonic balance included
     passing : step j -> (dz(t_0 + j h) / dz(t_0) (2n, 2n), dz(t_0 + j h) / d(control angles)
         (2n, 3)): the same map to the states the revolution passes at those steps
     """
@@ -519,37 +518,27 @@ class FemFormulation:
         loads = self._loads_on_grid(q, q_dot, self._periodic_control(psi))
         return HarmonicBalanceResult(loads, self._controls.copy(), iteration, change, time.perf_counter() - start, eta, rates)
 
-    def revolution_maps(self, target: TrimTarget, start_azimuths_rad=(0.0,), relative_step: float = 1e-3,
-                        control_step_rad: float = 1e-4, passing_steps=()) -> tuple[RevolutionMap, ...]:
-        """The one-revolution maps from each of ``start_azimuths_rad`` (on the step grid) about the
-        trimmed periodic state of one harmonic balance (``revolution_map``)."""
-        start = time.perf_counter()
-        periodic = self.harmonic_balance(target)
-        mass = linearise(self.model, self.steady).mass
-        maps = []
-        for azimuth in start_azimuths_rad:
-            maps.append(self._revolution_map(periodic, mass, azimuth, relative_step, control_step_rad, start, tuple(passing_steps)))
-            start = time.perf_counter()
-        return tuple(maps)
-
     def revolution_map(self, target: TrimTarget, start_azimuth_rad: float = 0.0, relative_step: float = 1e-3,
                        control_step_rad: float = 1e-4, passing_steps=()) -> RevolutionMap:
         """The one-revolution map from ``start_azimuth_rad`` (on the step grid) about the trimmed
-        periodic state of the harmonic balance.
+        periodic state of the harmonic balance, and to the states passed at ``passing_steps``.
 
         Each coordinate of z is moved by ``relative_step`` of its size (at least of the largest
         coordinate of its half, eta or eta_dot, so that a small one is not moved by round-off),
         each control by ``control_step_rad``; one HHT revolution from each state, after the ramp.
         The march is left where the last of them ended (a formulation to be discarded or restarted).
         """
-        return self.revolution_maps(target, (start_azimuth_rad,), relative_step, control_step_rad, passing_steps)[0]
+        start = time.perf_counter()
+        periodic = self.harmonic_balance(target)
+        mass = linearise(self.model, self.steady).mass
+        return self._revolution_map(periodic, mass, start_azimuth_rad, relative_step, control_step_rad, start,
+                                    tuple(passing_steps))
 
     def _revolution_map(self, periodic: HarmonicBalanceResult, mass: np.ndarray, start_azimuth_rad: float,
-                        relative_step: float, control_step_rad: float, start: float, passing_steps=()) -> RevolutionMap:
+                        relative_step: float, control_step_rad: float, start: float, passing_steps: tuple) -> RevolutionMap:
         z_0 = periodic.state_at(start_azimuth_rad)
         n = z_0.size // 2
         t_0 = self.period_s * np.ceil(self.settings.ramp_revolutions) + start_azimuth_rad / self.omega
-
         steps_per_rev = self.settings.steps_per_rev
 
         def revolution(z, controls):

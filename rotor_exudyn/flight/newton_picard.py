@@ -147,10 +147,13 @@ class BladeCorrector:
         residual = self._modal(node_change(self._end, self._start, self._omega), self._start.axes)
         return residual, self.solve_slow(residual)
 
-    def correct(self, residual: np.ndarray, to_fixed_point: np.ndarray, control_angles_rad: np.ndarray) -> np.ndarray:
-        """Write the difference between the fixed point (moved by the control step) and the present
-        state, in the slow subspace; returns it."""
-        shift = self.solve_slow(self.map.control @ control_angles_rad)
+    def fixed_point_shift(self, control_angles_rad: np.ndarray) -> np.ndarray:
+        """How far the fixed point moves with a control step, (I - A)^-1 B du."""
+        return self.solve_slow(self.map.control @ control_angles_rad)
+
+    def correct(self, residual: np.ndarray, to_fixed_point: np.ndarray, shift: np.ndarray) -> np.ndarray:
+        """Write the difference between the fixed point (moved by ``shift``) and the present state,
+        in the slow subspace; returns it."""
         correction = (self._right @ (self._left @ (to_fixed_point - residual + shift))).real
         self.write(correction)
         self._start = self._end = None
@@ -160,12 +163,11 @@ class BladeCorrector:
         """Add the modal change ``correction`` (2n,) to the blade at the end of the revolution."""
         write_modal_change(self._mbs, self._hub, self._nodes, self._offset, self.map.basis, correction, self._end.axes, self._omega)
 
-    def passing_correction(self, step: int, to_fixed_point: np.ndarray, control_angles_rad: np.ndarray) -> np.ndarray:
+    def passing_correction(self, step: int, fixed_point_move: np.ndarray, control_angles_rad: np.ndarray) -> np.ndarray:
         """The change (2n,) from the state the revolution passed at ``step`` to the periodic one
-        there, for the fixed point ``to_fixed_point`` away at its start and the control step."""
+        there, the fixed point ``fixed_point_move`` away from the revolution's start."""
         state, control = self.map.passing[step]
-        moved = to_fixed_point + self.solve_slow(self.map.control @ control_angles_rad)
-        return state @ moved + control @ control_angles_rad
+        return state @ fixed_point_move + control @ control_angles_rad
 
     def solve_slow(self, change: np.ndarray) -> np.ndarray:
         """(I - A)^-1 change in the slow subspace."""
@@ -177,6 +179,19 @@ class BladeCorrector:
         return np.concatenate([self._projection @ x, self._projection @ x_dot])
 
 
+def follower_steps(blades, steps_per_rev: int) -> tuple[int, ...]:
+    """The step of a revolution at which ``blades[0]`` (the lead) passes each other blade's azimuth."""
+    lead, *followers = blades
+    steps = []
+    for blade in followers:
+        step = (blade.azimuth_offset_rad - lead.azimuth_offset_rad) / (2.0 * np.pi) * steps_per_rev
+        if abs(step - round(step)) > 1e-6:
+            raise ValueError(f"a blade {np.degrees(blade.azimuth_offset_rad - lead.azimuth_offset_rad):.4g} deg from the "
+                             f"lead is off the {steps_per_rev}-step grid: the lead never passes its azimuth at a step")
+        steps.append(int(round(step)) % steps_per_rev)
+    return tuple(steps)
+
+
 class BladeFollowers:
     """The other blades of a rotor of identical blades (module doc): each is set, after every
     revolution, to the lead blade's state recorded when the lead passed the follower's azimuth
@@ -184,13 +199,7 @@ class BladeFollowers:
 
     def __init__(self, mbs, hub_node: int, lead, followers, steps_per_rev: int):
         self._mbs, self._hub, self._lead, self._steps = mbs, hub_node, lead, steps_per_rev
-        self._at: dict[int, object] = {}
-        for blade in followers:
-            step = (blade.azimuth_offset_rad - lead.azimuth_offset_rad) / (2.0 * np.pi) * steps_per_rev
-            if abs(step - round(step)) > 1e-6:
-                raise ValueError(f"a blade {np.degrees(blade.azimuth_offset_rad - lead.azimuth_offset_rad):.4g} deg from the "
-                                 f"lead is off the {steps_per_rev}-step grid: the lead never passes its azimuth at a step")
-            self._at[int(round(step)) % steps_per_rev] = blade
+        self._at = dict(zip(follower_steps([lead, *followers], steps_per_rev), followers))
         self._recorded: dict[int, NodeStates] = {}
 
     def observe(self, azimuth_deg: float) -> None:
@@ -206,18 +215,17 @@ class BladeFollowers:
         """The steps of a revolution at which the lead passes the followers' azimuths."""
         return tuple(self._at)
 
-    def write(self, corrections=None, basis=None, omega_rad_s: float = 0.0) -> None:
-        """Set every follower to the lead's recorded state, plus ``corrections[step]`` (modal, of
-        the FEM's ``basis``) where given."""
+    def write(self, corrections, basis: np.ndarray, omega_rad_s: float) -> None:
+        """Set every follower to the lead's recorded state plus ``corrections[step]`` (modal, of the
+        FEM's ``basis``)."""
         if set(self._recorded) != set(self._at):
             raise RuntimeError("the lead blade's states were not recorded at every follower's azimuth "
                                "(observe was not called at every step of the revolution)")
         for step, blade in self._at.items():
             state = self._recorded[step]
             write_node_states(self._mbs, self._hub, blade.beam.nodes, state, blade.azimuth_offset_rad)
-            if corrections is not None:
-                write_modal_change(self._mbs, self._hub, blade.beam.nodes, blade.azimuth_offset_rad, basis,
-                                   corrections[step], state.axes, omega_rad_s)
+            write_modal_change(self._mbs, self._hub, blade.beam.nodes, blade.azimuth_offset_rad, basis,
+                               corrections[step], state.axes, omega_rad_s)
         self._recorded = {}
 
 
@@ -233,16 +241,21 @@ class NewtonPicard:
 
     settling_revolutions = SETTLING_REVOLUTIONS
     corrector = BladeCorrector
-    propagate = True
 
     def __init__(self, formulation, revolution_map: RevolutionMap, slow_multiplier: float = SLOW_MULTIPLIER):
+        """``revolution_map`` from blade 1's azimuth, with the states passed at the other blades'
+        azimuths (``follower_steps``)."""
         model = formulation.model
         lead, *others = model.blades
-        self.lead = self.corrector(model.mbs, model.hub_node, lead, model.case.rotor.omega_rad_s, revolution_map, slow_multiplier)
-        self.followers = (BladeFollowers(model.mbs, model.hub_node, lead, others, formulation.settings.steps_per_rev)
-                          if others else None)
-        self.multipliers = self.lead.multipliers
         self._omega = model.case.rotor.omega_rad_s
+        self.lead = self.corrector(model.mbs, model.hub_node, lead, self._omega, revolution_map, slow_multiplier)
+        self.followers = None
+        if others:
+            self.followers = BladeFollowers(model.mbs, model.hub_node, lead, others, formulation.settings.steps_per_rev)
+            missing = set(self.followers.steps) - set(revolution_map.passing)
+            if missing:
+                raise ValueError(f"the map has no passing states at steps {sorted(missing)}, where blade 1 passes the others")
+        self.multipliers = self.lead.multipliers
 
     def begin_revolution(self):
         """Read the lead's start state; the per-step hook ``observe(azimuth_deg)`` for the
@@ -256,11 +269,9 @@ class NewtonPicard:
         predicted = pitch_harmonics(loads.root_pitch_rad) + self.lead.map.pitch_state @ to_fixed_point
         step = np.linalg.solve(trim_jacobian, target.as_array() - predicted)
         control_angles = np.linalg.solve(self.lead.map.pitch_control, trim_jacobian @ step)
-        correction = self.lead.correct(residual, to_fixed_point, control_angles)
+        shift = self.lead.fixed_point_shift(control_angles)
+        correction = self.lead.correct(residual, to_fixed_point, shift)
         if self.followers is not None:
-            if self.propagate and all(j in self.lead.map.passing for j in self.followers.steps):
-                corrections = {j: self.lead.passing_correction(j, to_fixed_point, control_angles) for j in self.followers.steps}
-                self.followers.write(corrections, self.lead.map.basis, self._omega)
-            else:
-                self.followers.write()
+            corrections = {j: self.lead.passing_correction(j, to_fixed_point + shift, control_angles) for j in self.followers.steps}
+            self.followers.write(corrections, self.lead.map.basis, self._omega)
         return NewtonPicardStep(correction, step, predicted)

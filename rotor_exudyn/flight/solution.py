@@ -35,7 +35,8 @@ class FlightSettings:
     progress : print progress to stderr
     periodic_method : "march" (settle, ramp the settling damping out, march until periodic) or
         "newton-picard" (settle, then correct the state towards the periodic one after every
-        revolution, ``flight.newton_picard``; the multibody rotor on prescribed controls)
+        revolution, ``flight.newton_picard``; the multibody rotor, on prescribed controls or on
+        the swashplate)
     """
 
     steps_per_rev: int = 360

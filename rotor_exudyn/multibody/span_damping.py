@@ -39,7 +39,7 @@ class SpanDamping:
     Fields
     ------
     nodes, loads : the beam's nodes and the global force load on each
-    coordinates : (n,) index of each node's first position coordinate in the ODE2 vector (``locate``,
+    coordinates : (n, 3) indices of each node's position coordinates in the ODE2 vector (``locate``,
         once the system is assembled)
     reference_m : (n, 3) reference node positions, global (the hub at zero azimuth) [m]
     tangential : (n, 3) the hub's tangential unit vector at each node, global at zero azimuth
@@ -63,8 +63,7 @@ class SpanDamping:
 
     def locate(self, mbs) -> None:
         """Find the nodes' coordinates in the assembled system."""
-        self.coordinates = np.array([mbs.GetNodeODE2Index(node) for node in self.nodes])
-        self._at = self.coordinates[:, None] + np.arange(3)
+        self.coordinates = np.array([mbs.GetNodeODE2Index(node) for node in self.nodes])[:, None] + np.arange(3)
 
     def set_ratios(self, flap_ratio: float, lag_ratio: float) -> None:
         """Damping ratios of the rigid flap and lag modes (fractions of critical)."""
@@ -74,7 +73,7 @@ class SpanDamping:
     def forces(self, q, q_t, q_tt, hub_angle_rad: float, omega_rad_s: float, step_s: float) -> np.ndarray:
         """(n, 3) global damper forces [N] at the end of a step ``step_s`` from the ODE2 state
         (q, q_t, q_tt) and hub angle at its start (module doc)."""
-        at = self._at
+        at = self.coordinates
         position = self.reference_m + q[at] + step_s * q_t[at]
         velocity = q_t[at] + step_s * q_tt[at]
         angle = hub_angle_rad + step_s * omega_rad_s

@@ -105,21 +105,15 @@ def write_node_rotations(mbs, hub_node: int, nodes, rotations_rad: np.ndarray, r
     positions = np.array([mbs.GetNodeOutput(n, OUTPUT.Position) for n in nodes])
     moved, moving = chain_motion(positions, turns, rates)
     for node, turn, rate, displacement, velocity in zip(nodes, turns, rates, moved, moving):
-        k = mbs.GetNodeODE2Index(node)
-        reference = np.asarray(mbs.GetNodeParameter(node, "referenceCoordinates"))
-        if reference.size != 7:
-            raise ValueError(f"node {node}: expected an Euler-parameter rigid-body node (7 coordinates), got {reference.size}")
+        k, reference = _euler_parameter_node(mbs, node)
         old = reference[3:] + q[k + 3:k + 7]
-        new = np.asarray(RotationMatrix2EulerParameters(Rotation.from_rotvec(turn).as_matrix() @ EulerParameters2RotationMatrix(old)))
-        new = new if new @ old >= 0.0 else -new
+        new = _euler_parameters(Rotation.from_rotvec(turn).as_matrix() @ EulerParameters2RotationMatrix(old), old)
         angular = np.asarray(mbs.GetNodeOutput(node, OUTPUT.AngularVelocity)) + rate
         q[k:k + 3] += displacement
         q[k + 3:k + 7] = new - reference[3:]
         q_t[k:k + 3] += velocity + np.cross(spin, displacement)
         q_t[k + 3:k + 7] = AngularVelocity2EulerParameters_t(angular, new)
-    for configuration in (CONFIGURATION.Current, CONFIGURATION.StartOfStep):
-        data.SetODE2Coordinates(list(q), configuration)
-        data.SetODE2Coordinates_t(list(q_t), configuration)
+    _store(data, q, q_t)
 
 
 def write_node_states(mbs, hub_node: int, nodes, states: NodeStates, azimuth_offset_rad: float = 0.0) -> None:
@@ -130,16 +124,31 @@ def write_node_states(mbs, hub_node: int, nodes, states: NodeStates, azimuth_off
     q_t = np.array(data.GetODE2Coordinates_t(CONFIGURATION.Current))
     hub = blade_frame(mbs, hub_node, azimuth_offset_rad)
     for i, node in enumerate(nodes):
-        k = mbs.GetNodeODE2Index(node)
-        reference = np.asarray(mbs.GetNodeParameter(node, "referenceCoordinates"))
-        if reference.size != 7:
-            raise ValueError(f"node {node}: expected an Euler-parameter rigid-body node (7 coordinates), got {reference.size}")
-        new = np.asarray(RotationMatrix2EulerParameters(hub @ states.rotations[i]))
-        new = new if new @ (reference[3:] + q[k + 3:k + 7]) >= 0.0 else -new
+        k, reference = _euler_parameter_node(mbs, node)
+        new = _euler_parameters(hub @ states.rotations[i], reference[3:] + q[k + 3:k + 7])
         q[k:k + 3] = hub @ states.positions_m[i] - reference[:3]
         q[k + 3:k + 7] = new - reference[3:]
         q_t[k:k + 3] = hub @ states.velocities_m_s[i]
         q_t[k + 3:k + 7] = AngularVelocity2EulerParameters_t(hub @ states.angular_velocities_rad_s[i], new)
+    _store(data, q, q_t)
+
+
+def _euler_parameter_node(mbs, node) -> tuple[int, np.ndarray]:
+    """(first ODE2 index, reference coordinates (7,)) of an Euler-parameter rigid-body node."""
+    reference = np.asarray(mbs.GetNodeParameter(node, "referenceCoordinates"))
+    if reference.size != 7:
+        raise ValueError(f"node {node}: expected an Euler-parameter rigid-body node (7 coordinates), got {reference.size}")
+    return mbs.GetNodeODE2Index(node), reference
+
+
+def _euler_parameters(rotation: np.ndarray, near: np.ndarray) -> np.ndarray:
+    """The Euler parameters of ``rotation`` of the sign of ``near`` (both signs are the same rotation)."""
+    parameters = np.asarray(RotationMatrix2EulerParameters(rotation))
+    return parameters if parameters @ near >= 0.0 else -parameters
+
+
+def _store(data, q: np.ndarray, q_t: np.ndarray) -> None:
+    """The ODE2 coordinates and velocities into the current and start-of-step configurations."""
     for configuration in (CONFIGURATION.Current, CONFIGURATION.StartOfStep):
         data.SetODE2Coordinates(list(q), configuration)
         data.SetODE2Coordinates_t(list(q_t), configuration)
