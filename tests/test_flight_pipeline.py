@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from rotor_exudyn.analysis.blade_loads import BladeLoads
+from rotor_exudyn.analysis.servo_loads import ServoLoads
 from rotor_exudyn.flight import FlightInterrupted, FlightSettings, FlightSolutionError, FormulationFailure, TrimTarget, solve_flight
 from rotor_exudyn.flight.periodicity import contraction, remaining_error
 from rotor_exudyn.flight.trim import pitch_harmonics
@@ -58,6 +59,25 @@ SETTINGS = FlightSettings(steps_per_rev=STEPS, max_revolutions=60, settling_revo
 TARGET = TrimTarget(*np.radians([10.0, 2.0, -5.0]))
 
 
+class ToyRotorOnPlate(ToyBlade):
+    """The toy blade on a swashplate: three equal servo loads, steady -8 kN and 300 N at 4/rev,
+    with a 4/rev transient of 30 rho_s^k N that decays more slowly than the blade's."""
+
+    def __init__(self, servo_rho=0.85, **kwargs):
+        super().__init__(**kwargs)
+        self.servo_rho = servo_rho
+        self.last_servo_loads = None
+
+    def servo_4_per_rev_N(self, revolution):
+        return 300.0 + 30.0 * self.servo_rho ** revolution
+
+    def advance_revolution(self, controls, settling_ratio, on_azimuth=None):
+        loads = super().advance_revolution(controls, settling_ratio, on_azimuth)
+        servo = -8000.0 + self.servo_4_per_rev_N(self.revolution) * np.cos(4 * PSI)
+        self.last_servo_loads = ServoLoads(PSI, np.column_stack([servo] * 3), np.zeros((STEPS, 4)))
+        return loads
+
+
 def test_the_trim_reaches_the_target_through_the_formulations_jacobian():
     solution = solve_flight(ToyBlade(), TARGET, SETTINGS)
     assert solution.converged and solution.formulation == "toy"
@@ -94,6 +114,20 @@ def test_an_error_tolerance_keeps_the_march_going_until_the_estimate_is_below_it
     # the transient left, 100 rho^k N of the 1000 N group scale, is what the estimate says
     assert strict.estimated_error == pytest.approx(0.1 * 0.9 ** strict.revolutions, rel=1e-6)
     assert strict.revolutions > plain.revolutions
+
+
+def test_a_rotor_on_a_plate_is_periodic_once_its_servo_loads_are_on_their_oscillatory_scale():
+    """The servo loads join the periodicity test, scaled by their largest oscillatory harmonic
+    (300 N), not by the steady load (8 kN, against which their transient would pass at once)."""
+    blade = solve_flight(ToyBlade(), TARGET, SETTINGS)
+    rotor = ToyRotorOnPlate()
+    plate = solve_flight(rotor, TARGET, SETTINGS)
+    assert blade.converged and plate.converged and plate.revolutions > blade.revolutions
+    k = plate.revolutions
+    servo_change = (rotor.servo_4_per_rev_N(k - 1) - rotor.servo_4_per_rev_N(k)) / rotor.servo_4_per_rev_N(k)
+    blade_change = 100.0 * 0.8 ** (k - 1) * 0.2 / 1000.0
+    assert plate.last_change == pytest.approx(max(servo_change, blade_change), rel=1e-9)
+    assert servo_change < SETTINGS.periodic_tolerance < servo_change / rotor.servo_rho
 
 
 def test_settling_damping_is_full_then_halved_then_off():

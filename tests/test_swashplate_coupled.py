@@ -179,8 +179,9 @@ def test_the_coupled_rotors_static_control_stiffness_is_the_standalone_models(pa
 
 @pytest.fixture(scope="module")
 def periodic_run():
-    """Counter 9017 on the 75 kg plate, marched to the periodicity test (26 revolutions, about
-    100 s: the one converged run of the four-blade rotor in the suite)."""
+    """Counter 9017 on the 75 kg plate, marched to the periodicity test, which watches the servo
+    loads too (35 revolutions, about 100 s: the one converged march of the four-blade rotor in the
+    suite)."""
     from rotor_exudyn.run import run_flight
 
     params = sp.load_parameters()
@@ -190,15 +191,17 @@ def periodic_run():
 
 def test_identical_blades_load_the_servos_at_4n_per_rev_only(periodic_run):
     """Four identical blades, each a quarter revolution behind the one before: every servo load is
-    periodic in a quarter revolution. The blades are identical only to what the march has left,
-    its estimated remaining error (6e-3 of each group's scale); the servo loads' other harmonics are
-    of that order against their largest 4n/rev one (3.4e-3 measured at 75 kg)."""
+    periodic in a quarter revolution. The blades are identical only to what the march has left:
+    it stops once the servo loads change by less than 2e-3 of their largest oscillatory harmonic
+    in a revolution, and the blades' differences decay with the rest of the transient (estimated
+    remaining error 5.4e-3, which overstates the error 2-5 times); the servo loads' other
+    harmonics are 1.1e-3 of their largest 4n/rev one (measured at 75 kg)."""
     run = periodic_run
     assert run.solution.converged
     harmonics = run.servo_loads.harmonics()
     four = max(h.amplitude[n] for h in harmonics.values() for n in (4, 8, 12))
     other = max(h.amplitude[n] for h in harmonics.values() for n in range(1, 13) if n % 4)
-    assert other < 1e-2 * four
+    assert other < 3e-3 * four
     assert run.solution.estimated_error < 1e-2
 
 
@@ -222,27 +225,29 @@ def _servo_harmonics(run):
 
 
 def test_newton_picard_on_the_plate_converges_with_identical_blades_to_the_marchs_loads(newton_picard_run, periodic_run):
-    """Newton-Picard on the rotor on the plate: periodic after 14 revolutions (the march: 26;
-    corrected one by one, the blades kept their differences: 3 and 5/rev servo loads 3-5 % of
-    the 4/rev after 18). Against a march of 90 revolutions, Newton-Picard's loads of blade 1 are
-    within 2.1e-3 of the group scale, the march's within 2.4e-3 (measured)."""
+    """Newton-Picard on the rotor on the plate: periodic after 19 revolutions, servo loads
+    included (the march: 35; corrected one by one, the blades kept their differences: 3 and 5/rev
+    servo loads 3-5 % of the 4/rev after 18). Against a march of 90 revolutions, Newton-Picard's
+    loads of blade 1 are within 2.5e-4 of the group scale, the march's within 1.6e-3 (measured)."""
     from rotor_exudyn.flight.periodicity import complex_harmonics, periodic_change
 
     run, march = newton_picard_run, periodic_run
-    assert run.solution.converged and run.solution.revolutions <= 16
+    assert run.solution.converged and run.solution.revolutions <= 21
     harmonics, four, other = _servo_harmonics(run)
-    # Measured 3.7e-3 (the march 3.4e-3).
-    assert other < 1e-2 * four
+    # Measured 4.8e-4 (the march 1.1e-3): the followers are set to blade 1's states every
+    # revolution, so the blades differ by less than blade 1 changes in one.
+    assert other < 1.5e-3 * four
     ours, theirs = run.solution.loads[0], march.solution.loads[0]
     difference = periodic_change([complex_harmonics(r, 10) for r in theirs.monitored()],
                                  [complex_harmonics(r, 10) for r in ours.monitored()], theirs.signal_groups())
-    # Measured 2.35e-3: each is within about 2e-3 of the long march, so up to their sum apart.
-    assert difference < 5e-3, difference
-    # The 4/rev servo loads, the plate's sum of four blades: 333.2 / 34.6 / 177.9 N against the
-    # march's 335.6 / 34.7 / 180.0 N (forward / lateral / aft; 0.7 % of the largest).
+    # Measured 1.6e-3: the march's own distance from the long march.
+    assert difference < 3e-3, difference
+    # The 4/rev servo loads, the plate's sum of four blades: 334.9 / 35.7 / 182.9 N against the
+    # march's 334.5 / 35.4 / 182.0 N (forward / lateral / aft; 0.27 % of the largest), the 90
+    # revolution march's 334.4 / 35.6 / 182.6 N.
     march_harmonics, march_four, _ = _servo_harmonics(march)
     for name, h in harmonics.items():
-        assert abs(h.amplitude[4] - march_harmonics[name].amplitude[4]) < 2e-2 * march_four, name
+        assert abs(h.amplitude[4] - march_harmonics[name].amplitude[4]) < 5e-3 * march_four, name
 
 
 def test_the_seven_dof_model_and_the_exudyn_rotor_need_the_same_servo_strokes(periodic_run):

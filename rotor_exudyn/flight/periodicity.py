@@ -7,6 +7,12 @@ any signal of the group, at least ``ZERO_SCALE``). The largest of these ratios i
 *change*. A group scale, not each signal's own, keeps a station where a load is small (the flap
 moment next to the hinge) from dominating.
 
+A rotor on a swashplate adds its three servo loads as one more group, harmonics 0..12 (the
+four-bladed rotor's 4, 8 and 12/rev), scaled by their largest *oscillatory* harmonic: the servo
+loads are small differences of four large pitch-link loads (steady 6-8 kN against 4/rev loads of
+0.1-1.8 kN on the UH-60A), so a scale that included the steady load would let their oscillatory
+part change by several per cent unnoticed.
+
 Remaining error. Near the periodic state the change shrinks geometrically, c_{k+1} = rho c_k, with
 rho set by the least damped mode (about 0.85 per revolution for the UH-60A lag mode). The distance
 from the periodic answer is then the sum of all changes still to come,
@@ -24,9 +30,12 @@ import numpy as np
 
 from rotor_exudyn.analysis.blade_loads import BladeLoads
 from rotor_exudyn.analysis.harmonics import harmonics
+from rotor_exudyn.analysis.servo_loads import SERVO_HARMONICS, ServoLoads
 
 # Floors of the periodicity scale, per monitored signal group (rad, N, N m).
-ZERO_SCALE = {"angle": 1e-4, "pitch_link": 1.0, "flap": 1.0, "chord": 1.0, "torsion": 1.0}
+ZERO_SCALE = {"angle": 1e-4, "pitch_link": 1.0, "flap": 1.0, "chord": 1.0, "torsion": 1.0, "servo": 1.0}
+# Groups scaled by their largest oscillatory harmonic, not counting the steady value (module doc).
+OSCILLATORY_SCALE = {"servo"}
 # Ratios of consecutive changes averaged (geometric mean) for the contraction estimate.
 CONTRACTION_WINDOW = 3
 
@@ -40,7 +49,8 @@ def periodic_change(previous: list[np.ndarray], current: list[np.ndarray], group
     """The group-scaled largest change of a harmonic coefficient (module doc)."""
     scales = dict(ZERO_SCALE)
     for new, group in zip(current, groups):
-        scales[group] = max(scales[group], float(np.abs(new).max()))
+        scaled = new[1:] if group in OSCILLATORY_SCALE else new
+        scales[group] = max(scales[group], float(np.abs(scaled).max()))
     return max(float(np.abs(new - old).max()) / scales[group] for old, new, group in zip(previous, current, groups))
 
 
@@ -63,7 +73,8 @@ def remaining_error(changes: list[float]) -> float:
 
 @dataclass
 class PeriodicityMonitor:
-    """Revolution-to-revolution changes of blade 1's loads, and the remaining-error estimate.
+    """Revolution-to-revolution changes of blade 1's loads (and of the servo loads of a rotor on
+    a swashplate), and the remaining-error estimate.
 
     ``restart()`` forgets the previous revolution, so that the next change is unknown (used when
     the model's damping changes and a new transient begins).
@@ -74,9 +85,13 @@ class PeriodicityMonitor:
     _previous: list[np.ndarray] | None = None
     _run_start: int = 0
 
-    def update(self, loads: BladeLoads) -> float:
+    def update(self, loads: BladeLoads, servo_loads: ServoLoads | None = None) -> float:
         coefficients = [complex_harmonics(signal, self.harmonics) for signal in loads.monitored()]
-        change = np.inf if self._previous is None else periodic_change(self._previous, coefficients, loads.signal_groups())
+        groups = loads.signal_groups()
+        if servo_loads is not None:
+            coefficients += [complex_harmonics(signal, SERVO_HARMONICS) for signal in servo_loads.loads_N.T]
+            groups += ["servo"] * servo_loads.loads_N.shape[1]
+        change = np.inf if self._previous is None else periodic_change(self._previous, coefficients, groups)
         self._previous = coefficients
         self.history.append(change)
         return change

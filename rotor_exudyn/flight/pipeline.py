@@ -43,7 +43,9 @@ class Formulation(Protocol):
     control harmonics (see ``control_unit``); ``settling_ratio`` is the extra settling damping for
     this revolution (fraction of critical) or None for the rotor's own damping only;
     ``on_azimuth(azimuth_deg)``, if given, is called now and then for progress. It raises
-    ``FormulationFailure`` if its solver fails.
+    ``FormulationFailure`` if its solver fails. A rotor on a swashplate also has
+    ``last_servo_loads`` (``ServoLoads`` of the last revolution), which the periodicity test
+    watches too.
     """
 
     name: str
@@ -147,7 +149,7 @@ def solve_flight(formulation: Formulation, target: TrimTarget | None, settings: 
             settling = _advance_schedule(schedule, revolution, trimmed, settling, settings, monitor)
         else:
             settling = _accelerated_schedule(schedule, revolution, accelerator.settling_revolutions, settings, monitor)
-        change = monitor.update(loads[0])
+        change = monitor.update(loads[0], getattr(formulation, "last_servo_loads", None))
         if target is not None:
             achieved = pitch_harmonics(loads[0].root_pitch_rad)
             error = target.as_array() - achieved
