@@ -45,7 +45,9 @@ class FlightSettings:
     periodic_tolerance: float = 2e-3
     error_tolerance: float | None = None
     harmonics: int = 10
-    trim_tolerance_rad: float = 0.05 * np.pi / 180.0
+    # 0.01 deg: at 0.05 deg the trim alone left 2.6-2.9e-3 of the group scale in the UH-60A march's
+    # harmonics; at 0.01 deg 0.9-1.1e-3, for 1-2 more revolutions (docs/periodic_solution.md).
+    trim_tolerance_rad: float = 0.01 * np.pi / 180.0
     ramp_revolutions: float = 1.0
     settling_revolutions: int = 4
     settling_damping_ratio: float = 0.9
