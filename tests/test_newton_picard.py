@@ -145,12 +145,12 @@ def test_the_revolution_map_predicts_the_modal_fems_next_revolution(uh60a, start
 
 def test_newton_picard_reaches_the_marchs_periodic_state_in_half_the_revolutions(uh60a):
     """Counter 9017: the corrected march converges in at most 13 revolutions (12 measured; the
-    march: 24), trimmed to 2e-4 deg (every revolution steps the controls on the predicted periodic
+    march: 26), trimmed to 2e-4 deg (every revolution steps the controls on the predicted periodic
     pitch: 2e-5 deg left), and one more revolution without a correction changes it by less than
-    the periodicity tolerance (9e-4 measured). Its loads agree with the march's to 4e-3 of each
-    group's scale (2.6e-3 measured): the march's own error against a reference trimmed to 1e-3 deg
-    is 2.6e-3 (its 0.03 deg trim error), Newton-Picard's 8e-4, and its spectral radius of 0.6
-    moves the periodic state by 7e-4 (docs/periodic_solution.md)."""
+    the periodicity tolerance (9e-4 measured). Its loads agree with the march's to 2.5e-3 of each
+    group's scale (1.3e-3 measured): the march's own error against a reference trimmed to 1e-3 deg
+    is 8.9e-4 (trimmed to 0.01 deg), Newton-Picard's 8e-4, and its spectral radius of 0.6 moves
+    the periodic state by 7e-4 (docs/periodic_solution.md)."""
     rotor, flight = uh60a
     target = TrimTarget.from_controls(flight.spec.controls)
     settings = FlightSettings(progress=False, periodic_method="newton-picard")
@@ -170,4 +170,4 @@ def test_newton_picard_reaches_the_marchs_periodic_state_in_half_the_revolutions
         rows = [i for i, g in enumerate(groups) if g == group]
         coefficients = [np.array([harmonics(loads.monitored()[i], 10).complex for i in rows]) for loads in (ours, theirs)]
         scale = max(np.abs(coefficients[1]).max(), ZERO_SCALE[group])
-        assert np.abs(coefficients[0] - coefficients[1]).max() / scale < 4e-3, group
+        assert np.abs(coefficients[0] - coefficients[1]).max() / scale < 2.5e-3, group
