@@ -23,7 +23,7 @@ from rotor_exudyn.flight import (
     flight_airloads, solve_flight,
 )
 from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
-from rotor_exudyn.flight.newton_picard import SPECTRAL_RADIUS as NEWTON_PICARD_SPECTRAL_RADIUS, NewtonPicard, follower_steps
+from rotor_exudyn.flight.newton_picard import SPECTRAL_RADIUS, SWASHPLATE_SPECTRAL_RADIUS, NewtonPicard, follower_steps
 from rotor_exudyn.inputs import CaseError, RotorCase, load_case
 from rotor_exudyn.multibody.formulation import MultibodyFormulation, MultibodySolverSettings
 from rotor_exudyn.analysis.servo_loads import SERVOS, ServoLoads, write_servo_loads
@@ -177,7 +177,8 @@ def _build(name: str, rotor_case: RotorCase, flight: FlightCase, settings: Fligh
     inputs = BladeInputs(control=control, damper_force_N=damper_force(flight), airloads=flight_airloads(flight))
     if multibody_solver is None:
         corrected = settings.periodic_method == "newton-picard"
-        multibody_solver = MultibodySolverSettings(spectral_radius=NEWTON_PICARD_SPECTRAL_RADIUS) if corrected else MultibodySolverSettings()
+        radius = SPECTRAL_RADIUS if swashplate is None else SWASHPLATE_SPECTRAL_RADIUS
+        multibody_solver = MultibodySolverSettings(spectral_radius=radius) if corrected else MultibodySolverSettings()
     return MultibodyFormulation(model, inputs, settings, multibody_solver)
 
 
