@@ -194,8 +194,8 @@ def test_identical_blades_load_the_servos_at_4n_per_rev_only(periodic_run):
     periodic in a quarter revolution. The blades are identical only to what the march has left:
     it stops once the servo loads change by less than 2e-3 of their largest oscillatory harmonic
     in a revolution, and the blades' differences decay with the rest of the transient (estimated
-    remaining error 5.4e-3, which overstates the error 2-5 times); the servo loads' other
-    harmonics are 1.1e-3 of their largest 4n/rev one (measured at 75 kg)."""
+    remaining error 3.7e-3, which overstates the error 2-5 times); the servo loads' other
+    harmonics are 1.5e-3 of their largest 4n/rev one (measured at 75 kg)."""
     run = periodic_run
     assert run.solution.converged
     harmonics = run.servo_loads.harmonics()
