@@ -269,7 +269,7 @@ def test_the_seven_dof_model_and_the_exudyn_rotor_need_the_same_servo_strokes(pe
     seven_dof = sp.solve_coupled_periodic(model, moment, strokes).root_pitch_controls_rad()
     difference = np.degrees(seven_dof - run.solution.trim.achieved_rad)
     assert np.abs(difference).max() < 1.0
-    assert np.abs(np.degrees(run.solution.trim.error_rad)).max() < 0.05
+    assert run.solution.trim.trimmed_within_rad < run.settings.trim_tolerance_rad   # 1.3e-3 deg measured
 
 
 def rigid_body_plate_frequencies(params, mass_kg: float, steps_per_rev: int = 720) -> np.ndarray:
