@@ -59,8 +59,8 @@ SETTLING_REVOLUTIONS = 3
 # by 0.11-0.12 % of the peak to peak and 6.7-8.7e-4 of the harmonics between the two radii (each
 # against a reference march at its own), inside the 1 deg time step's error (3.1e-3).
 SPECTRAL_RADIUS = 0.6
-# The rotor on the swashplate keeps the march's 0.8: it runs 18-25 revolutions, in which the ring
-# dies out, and 0.6 moved its periodic state more than the ring costs. Against marches of 74-97
+# The rotor on the swashplate keeps the march's 0.8: there 0.6 moved the periodic state more than
+# the ring costs (the ring leaves blade 1's peak to peak 0.15-0.18 % off). Against marches of 74-97
 # revolutions at 0.8 (counters 9017 / 8534, 75 kg): at 0.6 the servo loads' peak to peak was
 # 0.8 / 1.1 % off and blade 1's harmonics 1.0e-3 / 4.2e-3; at 0.8 0.25 / 0.5 % and 3.0e-4 / 2.1e-3.
 SWASHPLATE_SPECTRAL_RADIUS = 0.8

@@ -10,7 +10,7 @@ moment next to the hinge) from dominating.
 A rotor on a swashplate adds its three servo loads as one more group, harmonics 0..12 (the
 four-bladed rotor's 4, 8 and 12/rev), scaled by their largest *oscillatory* harmonic: the servo
 loads are small differences of four large pitch-link loads (steady 6-8 kN against 4/rev loads of
-0.1-1.8 kN on the UH-60A), so a scale that included the steady load would let their oscillatory
+35 N to 1.8 kN on the UH-60A), so a scale that included the steady load would let their oscillatory
 part change by several per cent unnoticed.
 
 Remaining error. Near the periodic state the change shrinks geometrically, c_{k+1} = rho c_k, with
