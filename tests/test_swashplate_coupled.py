@@ -198,9 +198,7 @@ def test_identical_blades_load_the_servos_at_4n_per_rev_only(periodic_run):
     harmonics are 1.5e-3 of their largest 4n/rev one (measured at 75 kg)."""
     run = periodic_run
     assert run.solution.converged
-    harmonics = run.servo_loads.harmonics()
-    four = max(h.amplitude[n] for h in harmonics.values() for n in (4, 8, 12))
-    other = max(h.amplitude[n] for h in harmonics.values() for n in range(1, 13) if n % 4)
+    _, four, other = _servo_harmonics(run)
     assert other < 3e-3 * four
     assert run.solution.estimated_error < 1e-2
 
