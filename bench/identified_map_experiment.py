@@ -1,0 +1,181 @@
+"""Experiment: Newton-Picard with the multibody blade's own one-revolution map instead of the modal
+FEM's (docs/periodic_solution.md, "The multibody blade's own map").
+
+After ``--identify-after`` revolutions (3 of settling, then Newton-Picard with the FEM's map), the
+map of the next revolution is differenced on the multibody blade itself: 24 + 1 revolutions from
+the same state, each perturbed along one of the FEM's modal coordinates (z = (eta, eta_dot)), read
+back in those coordinates. The corrections then use its slow eigenvectors; the FEM's map still
+gives the control and pitch sensitivities. The identifying revolutions are not counted: the
+experiment asks how many revolutions an exact slow Jacobian would need, not what it costs.
+
+Each identifying revolution restarts Exudyn's integrator with accelerations consistent with its
+start state, and the base revolution does the same, so that the differences are those of the
+perturbations alone. Newton's tolerance is tightened to ``--newton-tolerance`` for them: at the
+march's 1e-5 the differences are noise (multipliers of 5.8 measured).
+
+    .venv/bin/python bench/identified_map_experiment.py 8534 --reference /tmp/ref_rho0.6_8534.pkl
+"""
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import exudyn as exu
+import numpy as np
+
+from bench_periodic import errors
+from newton_picard_experiment import DATA, reference_loads, worst_group
+from rotor_exudyn.airloads.files import load_flight_case
+from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
+from rotor_exudyn.flight import FlightSettings
+from rotor_exudyn.flight.newton_picard import SPECTRAL_RADIUS, NewtonPicard, write_modal_change
+from rotor_exudyn.flight.periodicity import PeriodicityMonitor
+from rotor_exudyn.flight.section_loads import damper_force, flight_airloads
+from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
+from rotor_exudyn.inputs import load_case
+from rotor_exudyn.multibody.formulation import MultibodySolverSettings
+from rotor_exudyn.multibody.state import node_change, read_node_states
+from rotor_exudyn.run import build_formulation
+
+CURRENT, START_OF_STEP, INITIAL = (exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep,
+                                   exu.ConfigurationType.Initial)
+
+
+def restart_at(blade, t: float) -> None:
+    """Restart the integrator at time t from the present state, with consistent accelerations."""
+    solver, mbs = blade._solver, blade.model.mbs
+    data = mbs.systemData
+    data.SetSystemState(data.GetSystemState(CURRENT), INITIAL)
+    data.SetTime(t, INITIAL)
+    solver.it.currentTime = t
+    solver.InitializeSolverInitialConditions(mbs, blade._simulation)
+    solver.it.currentTime = t
+    data.SetTime(t, CURRENT)
+
+
+def run_revolution(blade, k: int) -> None:
+    solver = blade._solver
+    solver.it.startTime, solver.it.endTime = k * blade.period_s, (k + 1) * blade.period_s
+    if not solver.SolveSteps(blade.model.mbs, blade._simulation):
+        raise RuntimeError(f"Newton failed at t = {solver.it.currentTime} s: {solver.GetErrorString()}")
+
+
+def perturbation(revolution_map, j: int, size: float, omega_rad_s: float) -> np.ndarray:
+    """Modal coordinate j, scaled so that its largest nodal DOF moves by ``size`` (a rate: size * Omega)."""
+    n2 = revolution_map.monodromy.shape[0]
+    change = np.zeros(n2)
+    shape = np.abs(revolution_map.basis[:, j % (n2 // 2)]).max()
+    change[j] = size / shape * (1.0 if j < n2 // 2 else omega_rad_s)
+    return change
+
+
+def identify(blade, corrector, k: int, size: float, newton_tolerance: float, keep_static: bool) -> np.ndarray:
+    """The multibody blade's map A (2n, 2n) of revolution k from its present state, in the FEM's
+    modal coordinates; the present state is restored afterwards."""
+    model, mbs = blade.model, blade.model.mbs
+    lead, data, omega = model.blades[0], mbs.systemData, model.case.rotor.omega_rad_s
+    revolution_map = corrector.map
+    n2 = revolution_map.monodromy.shape[0]
+    newton = blade._simulation.timeIntegration.newton
+    tolerance, newton.relativeTolerance = newton.relativeTolerance, newton_tolerance
+    blade._simulation.solution.sensors.active = False   # the sensors keep the march's revolutions only
+    saved, t0 = data.GetSystemState(CURRENT), k * blade.period_s
+
+    def read():
+        return read_node_states(mbs, model.hub_node, lead.beam.nodes, lead.azimuth_offset_rad)
+
+    starts, residuals = [], []
+    for j in range(-1, n2):
+        data.SetSystemState(saved, CURRENT)
+        data.SetSystemState(saved, START_OF_STEP)
+        base = read()
+        if j >= 0:
+            write_modal_change(mbs, model.hub_node, lead.beam.nodes, lead.azimuth_offset_rad, revolution_map.basis,
+                               perturbation(revolution_map, j, size, omega), base.axes, omega)
+        restart_at(blade, t0)
+        start = read()
+        run_revolution(blade, k)
+        starts.append(corrector._modal(node_change(start, base, omega), base.axes))
+        residuals.append(corrector._modal(node_change(read(), start, omega), start.axes))
+    dz = np.array(starts[1:]).T - starts[0][:, None]
+    dr = np.array(residuals[1:]).T - residuals[0][:, None]
+    jacobian = dr @ np.linalg.inv(dz)                      # A - I
+    if keep_static:
+        # The FEM's two static corrections (the last of each half) are stiff: keep their columns.
+        n = n2 // 2
+        static = [n - 2, n - 1, n2 - 2, n2 - 1]
+        free = [j for j in range(n2) if j not in static]
+        fem = revolution_map.monodromy - np.eye(n2)
+        jacobian = np.zeros((n2, n2))
+        jacobian[:, static] = fem[:, static]
+        jacobian[:, free] = (dr - fem[:, static] @ dz[static]) @ np.linalg.pinv(dz[free])
+    newton.relativeTolerance = tolerance
+    blade._simulation.solution.sensors.active = True
+    data.SetSystemState(saved, CURRENT)
+    data.SetSystemState(saved, START_OF_STEP)
+    restart_at(blade, t0)
+    return jacobian + np.eye(n2)
+
+
+def describe(multipliers) -> str:
+    order = np.argsort(-np.abs(multipliers))[:14]
+    return " ".join(f"{abs(m):.3f} ({np.angle(m) / 2 / np.pi:+.3f})" for m in multipliers[order])
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("counter", choices=("8534", "9017"))
+    parser.add_argument("--reference", type=Path, default=None, help="pickle of the reference loads (read or written)")
+    parser.add_argument("--revolutions", type=int, default=12)
+    parser.add_argument("--identify-after", type=int, default=4, help="revolutions before the map is identified (> 3)")
+    parser.add_argument("--size", type=float, default=1e-3, help="largest nodal DOF of a perturbation [m or rad]")
+    parser.add_argument("--newton-tolerance", type=float, default=1e-6, help="Exudyn's relative tolerance while identifying")
+    parser.add_argument("--keep-static", action="store_true", help="keep the FEM's columns of its two static corrections")
+    parser.add_argument("--fem-map", action="store_true", help="keep the FEM's map throughout (the pipeline's method)")
+    args = parser.parse_args(argv)
+    if args.identify_after <= NewtonPicard.settling_revolutions:
+        parser.error("identify after the settling revolutions (at the rotor's own damping)")
+    rotor, flight = load_case(DATA / "blade.toml"), load_flight_case(DATA / f"c{args.counter}" / "case.toml")
+    target = TrimTarget.from_controls(flight.spec.controls)
+    reference = reference_loads(args.counter, SPECTRAL_RADIUS, args.reference)
+    settings = FlightSettings(progress=False)
+    fem = FemFormulation(rotor, FemInputs(airloads=flight_airloads(flight), damper_force_N=damper_force(flight)),
+                         flight.spec.damping, settings, FemSolverSettings(modes=10))
+    revolution_map = fem.revolution_map(target)
+    blade = build_formulation("multibody", rotor, flight, settings, 1,
+                              multibody_solver=MultibodySolverSettings(spectral_radius=SPECTRAL_RADIUS))
+    accelerator = NewtonPicard(blade, revolution_map)
+    lead = accelerator.lead
+    print("FEM's multipliers |mu| (cycles/rev):      ", describe(np.linalg.eigvals(revolution_map.monodromy)))
+    goal, controls = target.as_array(), np.array(blade.initial_controls(target), dtype=float)
+    monitor = PeriodicityMonitor(settings.harmonics)
+    for revolution in range(1, args.revolutions + 1):
+        nominal = revolution > accelerator.settling_revolutions
+        if revolution == args.identify_after + 1 and not args.fem_map:
+            start = time.perf_counter()
+            identified = identify(blade, lead, revolution - 1, args.size, args.newton_tolerance, args.keep_static)
+            mu, vectors = np.linalg.eig(identified)
+            print(f"multibody's multipliers (identified in {time.perf_counter() - start:.1f} s):", describe(mu))
+            slow = np.abs(mu) > 0.5
+            lead._right, lead._left, lead._mu = vectors[:, slow], np.linalg.inv(vectors)[slow], mu[slow]
+        if nominal:
+            accelerator.begin_revolution()
+        loads = blade.advance_revolution(controls, None if nominal else settings.settling_damping_ratio)[0]
+        change = monitor.update(loads)
+        pitch = pitch_harmonics(loads.root_pitch_rad)
+        pp, harmonics = errors(loads, reference)
+        line = (f"revolution {revolution:2d}: change {change:.2e}, trim error {np.degrees(np.abs(goal - pitch)).max():.4f} deg, "
+                f"against the reference: peak to peak {100 * pp:.3f} % ({worst_group(loads, reference)}), harmonics {harmonics:.1e}")
+        jacobian = blade.trim_jacobian(loads)
+        if nominal:
+            step = accelerator.finish_revolution(loads, target, jacobian)
+            controls = controls + step.control_step
+            line += f"; correction {np.linalg.norm(step.correction):.2e}"
+        elif revolution >= settings.ramp_revolutions:
+            controls = controls + np.linalg.solve(jacobian, goal - pitch)
+        print(line, flush=True)
+
+
+if __name__ == "__main__":
+    main()
