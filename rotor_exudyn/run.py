@@ -31,6 +31,7 @@ from rotor_exudyn.inputs.swashplate import check_rotor_case
 from rotor_exudyn.multibody.loads import BladeInputs, PitchLinkControl, ServoControl
 from rotor_exudyn.multibody.rotor import MultibodyOptions, build_rotor
 from rotor_exudyn.multibody.swashplate import SwashplateCoupling
+from rotor_exudyn.swashplate.static import collective_stiffness_share
 from rotor_exudyn.plots import plot_servo_loads, write_blade_load_plots
 
 FORMULATIONS = ("multibody", "fem", "modal")
@@ -185,7 +186,18 @@ def _build(name: str, rotor_case: RotorCase, flight: FlightCase, settings: Fligh
 def newton_picard(model: MultibodyFormulation, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings,
                   target: TrimTarget) -> NewtonPicard:
     """The Newton-Picard corrector of a multibody rotor, with the modal FEM's one-revolution map
-    of the same blade and flight from blade 1's azimuth (the other blades follow blade 1)."""
+    of the same blade and flight from blade 1's azimuth (the other blades follow blade 1).
+
+    On the swashplate the FEM's root spring is the control system as the blades see it pitching
+    together: the pitch link in series with the plate and servos (``collective_stiffness_share``,
+    0.67 of the link alone). The slowest error of the rotor on the plate is that collective
+    torsion, near 4/rev; with the link alone the map misses it (docs/periodic_solution.md).
+    """
+    plate = model.model.swashplate
+    if plate is not None:
+        root = rotor_case.root
+        stiffness = root.control_stiffness_Nm_per_rad * collective_stiffness_share(plate.coupling.params)
+        rotor_case = replace(rotor_case, root=replace(root, control_stiffness_Nm_per_rad=stiffness))
     try:
         fem = build_formulation("modal", rotor_case, flight, replace(settings, progress=False), 1)
     except CaseError as error:   # a blade the modal FEM cannot model has no map to correct with

@@ -169,6 +169,20 @@ def test_collective_stiffness_peaks_forward_and_is_not_symmetric(params):
     assert np.abs(mirrored_about_180 / stiffness - 1).max() > 0.05
 
 
+def test_the_mean_collective_stiffness_is_that_of_a_link_in_series_with_a_heaved_plate(params):
+    """Four equal link pulls P load the plate by (4P, 0, 0) alone, so it moves by
+    q = 4P K_s^-1 e_1, and blade 1's foot by g(a) . q = 4P (c_0 + rho c_1 cos(a + phi)). The root
+    compliance is (a + b cos(a + phi)) / h^2, a = 1/k_pl + 4 c_0, and the mean of its inverse over a
+    revolution is 1/sqrt(a^2 - b^2) h^2 exactly. The share's 360 samples of a smooth periodic
+    function meet that to round-off."""
+    c = np.linalg.inv(sp.servo_stiffness_matrix(params))[:, 0]
+    a = 1.0 / params.pitch_link_stiffness_N_per_m + 4.0 * c[0]
+    b = 4.0 * params.pitch_link_radius_m * np.hypot(c[1], c[2])
+    share = 1.0 / (np.sqrt(a * a - b * b) * params.pitch_link_stiffness_N_per_m)
+    assert sp.collective_stiffness_share(params) == pytest.approx(share, rel=1e-12)
+    assert 0.5 < share < 0.8   # the plate and servos are softer than the link, not negligible
+
+
 def test_cyclic_loadings_1_and_2_predict_the_same_stiffness_at_the_loaded_blade(params):
     psi = np.arange(0.0, 360.0, 5.0) * DEG
     one = sp.static_response(sp.STATIC_CASES[2], psi, params)

@@ -223,30 +223,32 @@ def _servo_harmonics(run):
 
 
 def test_newton_picard_on_the_plate_converges_with_identical_blades_to_the_marchs_loads(newton_picard_run, periodic_run):
-    """Newton-Picard on the rotor on the plate: periodic after 18 revolutions, servo loads
-    included (the march: 35; corrected one by one, the blades kept their differences: 3 and 5/rev
-    servo loads 3-5 % of the 4/rev after 18). Against a march of 97 revolutions trimmed to 1e-3
-    deg, the march's harmonics of blade 1 are within 4.8e-4 of the group scale, Newton-Picard's
-    within 3.0e-4 (docs/periodic_solution.md)."""
+    """Newton-Picard on the rotor on the plate: periodic after 15 revolutions, servo loads
+    included (the march: 35; with the FEM's root spring the pitch link alone instead of the
+    collective control system, 18; corrected one by one, the blades kept their differences: 3 and
+    5/rev servo loads 3-5 % of the 4/rev after 18). Against a march of 97 revolutions trimmed to
+    1e-3 deg, the march's harmonics of blade 1 are within 4.8e-4 of the group scale, Newton-Picard's
+    within 1.1e-4 (docs/periodic_solution.md)."""
     from rotor_exudyn.flight.periodicity import complex_harmonics, periodic_change
 
     run, march = newton_picard_run, periodic_run
-    assert run.solution.converged and run.solution.revolutions <= 21
+    assert run.solution.converged and run.solution.revolutions <= 17
     harmonics, four, other = _servo_harmonics(run)
-    # Measured 6.3e-4 (the march 1.5e-3): the followers are set to blade 1's states every
+    # Measured 4.5e-4 (the march 1.5e-3): the followers are set to blade 1's states every
     # revolution, so the blades differ by less than blade 1 changes in one.
-    assert other < 1.5e-3 * four
+    assert other < 1e-3 * four
     ours, theirs = run.solution.loads[0], march.solution.loads[0]
     difference = periodic_change([complex_harmonics(r, 10) for r in theirs.monitored()],
                                  [complex_harmonics(r, 10) for r in ours.monitored()], theirs.signal_groups())
-    # Measured 4.3e-4: each is within 5e-4 of the long march, so up to their sum apart.
-    assert difference < 1.5e-3, difference
-    # The 4/rev servo loads, the plate's sum of four blades: 334.1 / 35.3 / 181.5 N against the
-    # march's 333.2 / 35.2 / 181.8 N (forward / lateral / aft; 0.28 % of the largest) and the long
-    # march's 333.4 / 35.3 / 181.8 N: Newton-Picard's remaining transient (0.2 %) and the march's.
+    # Measured 4.2e-4: each is within 5e-4 of the long march, so up to their sum apart.
+    assert difference < 1e-3, difference
+    # The 4/rev servo loads, the plate's sum of four blades: 333.2 / 35.3 / 181.8 N against the
+    # march's 333.2 / 35.2 / 181.8 N (forward / lateral / aft; 2.0e-4 of the largest apart) and the
+    # long march's 333.4 / 35.3 / 181.8 N: the march's own remaining transient, up to 7e-4 of the
+    # largest, bounds how far apart the two may be.
     march_harmonics, march_four, _ = _servo_harmonics(march)
     for name, h in harmonics.items():
-        assert abs(h.amplitude[4] - march_harmonics[name].amplitude[4]) < 6e-3 * march_four, name
+        assert abs(h.amplitude[4] - march_harmonics[name].amplitude[4]) < 1e-3 * march_four, name
 
 
 def test_the_seven_dof_model_and_the_exudyn_rotor_need_the_same_servo_strokes(periodic_run):

@@ -6,7 +6,9 @@ Newton-Picard (Lust et al. 1998) solves for the periodic state in the few slowly
 directions and leaves the rest to the march. Here the Jacobian comes from another model of the
 same blade: the modal FEM (``fem.formulation.RevolutionMap``), whose one-revolution map costs a few
 seconds to difference. The two models share their beam nodes, so a multibody change of state is
-read as FEM degrees of freedom and projected on the FEM's modes.
+read as FEM degrees of freedom and projected on the FEM's modes. For a rotor on the swashplate the
+FEM blade's root spring is the control system the blades see pitching together, the link in series
+with the plate and servos (``run.newton_picard``).
 
 After every revolution at the rotor's own damping, with z = (eta, eta_dot) the modal coordinates
 and r = z(T) - z(0) their change over the revolution:

@@ -37,7 +37,8 @@ from rotor_exudyn.swashplate.kinematics import (
     pitch_link_azimuths, servo_deflections, servo_loads_from_reactions, servo_rows,
 )
 from rotor_exudyn.swashplate.static import (
-    STATIC_CASES, StaticLoadCase, StaticResponse, root_compliance, servo_stiffness_matrix, static_response,
+    STATIC_CASES, StaticLoadCase, StaticResponse, collective_stiffness_share, root_compliance, servo_stiffness_matrix,
+    static_response,
 )
 from rotor_exudyn.swashplate.dynamics import (
     RotationTerms, ServoLoadSolution, SwashplateDynamics, build_dynamics, gyroscopic_matrix, natural_frequencies_per_rev,
@@ -53,6 +54,7 @@ __all__ = [
     "BLADES",
     "build_coupled_model",
     "build_dynamics",
+    "collective_stiffness_share",
     "CoupledModel",
     "CoupledSolution",
     "DEFAULT_PARAMETERS",
