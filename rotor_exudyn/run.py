@@ -190,8 +190,9 @@ def newton_picard(model: MultibodyFormulation, rotor_case: RotorCase, flight: Fl
 
     On the swashplate the FEM's root spring is the control system as the blades see it pitching
     together: the pitch link in series with the plate and servos (``collective_stiffness_share``,
-    0.67 of the link alone). The slowest error of the rotor on the plate is that collective
-    torsion, near 4/rev; with the link alone the map misses it (docs/periodic_solution.md).
+    0.67 of the link alone). With the link alone the slowest error on the plate was in the 4/rev
+    servo loads, the pattern of the blades pitching together, and Newton-Picard needed 18-25
+    revolutions instead of 15-21 (docs/periodic_solution.md).
     """
     plate = model.model.swashplate
     if plate is not None:
