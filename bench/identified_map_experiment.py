@@ -24,15 +24,14 @@ from pathlib import Path
 import exudyn as exu
 import numpy as np
 
-from bench_periodic import errors
-from newton_picard_experiment import DATA, reference_loads, worst_group
+from newton_picard_experiment import DATA, advance, reference_loads
 from rotor_exudyn.airloads.files import load_flight_case
 from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
 from rotor_exudyn.flight import FlightSettings
 from rotor_exudyn.flight.newton_picard import SPECTRAL_RADIUS, NewtonPicard, write_modal_change
 from rotor_exudyn.flight.periodicity import PeriodicityMonitor
 from rotor_exudyn.flight.section_loads import damper_force, flight_airloads
-from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
+from rotor_exudyn.flight.trim import TrimTarget
 from rotor_exudyn.inputs import load_case
 from rotor_exudyn.multibody.formulation import MultibodySolverSettings
 from rotor_exudyn.multibody.state import node_change, read_node_states
@@ -148,7 +147,7 @@ def main(argv=None) -> None:
     accelerator = NewtonPicard(blade, revolution_map)
     lead = accelerator.lead
     print("FEM's multipliers |mu| (cycles/rev):      ", describe(np.linalg.eigvals(revolution_map.monodromy)))
-    goal, controls = target.as_array(), np.array(blade.initial_controls(target), dtype=float)
+    controls = np.array(blade.initial_controls(target), dtype=float)
     monitor = PeriodicityMonitor(settings.harmonics)
     for revolution in range(1, args.revolutions + 1):
         nominal = revolution > accelerator.settling_revolutions
@@ -159,21 +158,7 @@ def main(argv=None) -> None:
             print(f"multibody's multipliers (identified in {time.perf_counter() - start:.1f} s):", describe(mu))
             slow = np.abs(mu) > 0.5
             lead._right, lead._left, lead._mu = vectors[:, slow], np.linalg.inv(vectors)[slow], mu[slow]
-        if nominal:
-            accelerator.begin_revolution()
-        loads = blade.advance_revolution(controls, None if nominal else settings.settling_damping_ratio)[0]
-        change = monitor.update(loads)
-        pitch = pitch_harmonics(loads.root_pitch_rad)
-        pp, harmonics = errors(loads, reference)
-        line = (f"revolution {revolution:2d}: change {change:.2e}, trim error {np.degrees(np.abs(goal - pitch)).max():.4f} deg, "
-                f"against the reference: peak to peak {100 * pp:.3f} % ({worst_group(loads, reference)}), harmonics {harmonics:.1e}")
-        jacobian = blade.trim_jacobian(loads)
-        if nominal:
-            step = accelerator.finish_revolution(loads, target, jacobian)
-            controls = controls + step.control_step
-            line += f"; correction {np.linalg.norm(step.correction):.2e}"
-        elif revolution >= settings.ramp_revolutions:
-            controls = controls + np.linalg.solve(jacobian, goal - pitch)
+        controls, line = advance(blade, accelerator, revolution, nominal, controls, settings, target, monitor, reference)
         print(line, flush=True)
 
 

@@ -30,7 +30,6 @@ from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSet
 from rotor_exudyn.flight import FlightSettings
 from rotor_exudyn.flight.newton_picard import SPECTRAL_RADIUS, BladeCorrector, NewtonPicard
 from rotor_exudyn.flight.periodicity import PeriodicityMonitor
-from rotor_exudyn.flight.pipeline import solve_flight
 from rotor_exudyn.flight.section_loads import damper_force, flight_airloads
 from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
 from rotor_exudyn.inputs import load_case
@@ -166,6 +165,36 @@ def worst_group(loads, reference) -> str:
     return max(error, key=error.get)
 
 
+def revolution_line(revolution: int, label: str, loads, monitor, goal, reference) -> tuple[str, np.ndarray]:
+    """The revolution's report (change, trim error, error against the reference) and its root pitch harmonics."""
+    change = monitor.update(loads)
+    pitch = pitch_harmonics(loads.root_pitch_rad)
+    pp, harmonics = errors(loads, reference)
+    line = (f"revolution {revolution:2d} [{label}]: change {change:.2e}, "
+            f"trim error {np.degrees(np.abs(goal - pitch)).max():.4f} deg, against the reference: peak to peak "
+            f"{100 * pp:.3f} % ({worst_group(loads, reference)}), harmonics {harmonics:.1e}")
+    return line, pitch
+
+
+def advance(blade, accelerator, revolution: int, nominal: bool, controls, settings, target, monitor, reference):
+    """One revolution of the experiment: settling (trimmed on the measured pitch) or nominal with
+    the accelerator's correction; the next controls and the revolution's report."""
+    goal = target.as_array()
+    if nominal:
+        accelerator.begin_revolution()
+    loads = blade.advance_revolution(controls, None if nominal else settings.settling_damping_ratio)[0]
+    line, pitch = revolution_line(revolution, "nominal" if nominal else "settle", loads, monitor, goal, reference)
+    jacobian = blade.trim_jacobian(loads)
+    if nominal:
+        step = accelerator.finish_revolution(loads, target, jacobian)
+        controls = controls + step.control_step
+        written = getattr(accelerator.lead, "last_correction", step.correction)   # the variants record what they wrote
+        line += f"; correction {np.linalg.norm(written):.2e}"
+    elif revolution >= settings.ramp_revolutions:
+        controls = controls + np.linalg.solve(jacobian, goal - pitch)
+    return controls, line
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("counter", choices=("8534", "9017"))
@@ -205,7 +234,6 @@ def main(argv=None) -> None:
     print(f"modal FEM's one-revolution map in {revolution_map.wall_s:.1f} s; multipliers |mu| (cycles/rev): "
           + ", ".join(f"{abs(m):.3f} ({np.angle(m) / (2 * np.pi):+.3f})" for m in pairs))
 
-    goal = target.as_array()
     controls = np.array(blade.initial_controls(target), dtype=float)
     if args.fem_first_guess:
         # The FEM's trimmed control angles (at the control spring's base) through the horn kinematics.
@@ -215,21 +243,7 @@ def main(argv=None) -> None:
     start = time.perf_counter()
     for revolution in range(1, args.revolutions + 1):
         nominal = revolution > args.settle
-        if nominal:
-            accelerator.begin_revolution()
-        loads = blade.advance_revolution(controls, None if nominal else settings.settling_damping_ratio)[0]
-        change = monitor.update(loads)
-        pitch = pitch_harmonics(loads.root_pitch_rad)
-        pp, harmonics = errors(loads, reference)
-        line = (f"revolution {revolution:2d} [{'nominal' if nominal else 'settle'}]: change {change:.2e}, "
-                f"trim error {np.degrees(np.abs(goal - pitch)).max():.4f} deg, against the reference: peak to peak "
-                f"{100 * pp:.3f} % ({worst_group(loads, reference)}), harmonics {harmonics:.1e}")
-        jacobian = blade.trim_jacobian(loads)
-        if nominal:
-            controls = controls + accelerator.finish_revolution(loads, target, jacobian).control_step
-            line += f"; correction {np.linalg.norm(accelerator.lead.last_correction):.2e}"
-        elif revolution >= settings.ramp_revolutions:
-            controls = controls + np.linalg.solve(jacobian, goal - pitch)
+        controls, line = advance(blade, accelerator, revolution, nominal, controls, settings, target, monitor, reference)
         if nominal and args.consistent_accelerations:
             restart_with_consistent_accelerations(blade)
         print(line, flush=True)
