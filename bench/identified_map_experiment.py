@@ -24,7 +24,7 @@ from pathlib import Path
 import exudyn as exu
 import numpy as np
 
-from newton_picard_experiment import DATA, advance, reference_loads
+from newton_picard_experiment import DATA, advance, reference_loads, restart_with_consistent_accelerations
 from rotor_exudyn.airloads.files import load_flight_case
 from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
 from rotor_exudyn.flight import FlightSettings
@@ -37,20 +37,7 @@ from rotor_exudyn.multibody.formulation import MultibodySolverSettings
 from rotor_exudyn.multibody.state import node_change, read_node_states
 from rotor_exudyn.run import build_formulation
 
-CURRENT, START_OF_STEP, INITIAL = (exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep,
-                                   exu.ConfigurationType.Initial)
-
-
-def restart_at(blade, t: float) -> None:
-    """Restart the integrator at time t from the present state, with consistent accelerations."""
-    solver, mbs = blade._solver, blade.model.mbs
-    data = mbs.systemData
-    data.SetSystemState(data.GetSystemState(CURRENT), INITIAL)
-    data.SetTime(t, INITIAL)
-    solver.it.currentTime = t
-    solver.InitializeSolverInitialConditions(mbs, blade._simulation)
-    solver.it.currentTime = t
-    data.SetTime(t, CURRENT)
+CURRENT, START_OF_STEP = exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep
 
 
 def run_revolution(blade, k: int) -> None:
@@ -92,7 +79,7 @@ def identify(blade, corrector, k: int, size: float, newton_tolerance: float, kee
         if j >= 0:
             write_modal_change(mbs, model.hub_node, lead.beam.nodes, lead.azimuth_offset_rad, revolution_map.basis,
                                perturbation(revolution_map, j, size, omega), base.axes, omega)
-        restart_at(blade, t0)
+        restart_with_consistent_accelerations(blade, t0)
         start = read()
         run_revolution(blade, k)
         starts.append(corrector._modal(node_change(start, base, omega), base.axes))
@@ -113,7 +100,7 @@ def identify(blade, corrector, k: int, size: float, newton_tolerance: float, kee
     blade._simulation.solution.sensors.active = True
     data.SetSystemState(saved, CURRENT)
     data.SetSystemState(saved, START_OF_STEP)
-    restart_at(blade, t0)
+    restart_with_consistent_accelerations(blade, t0)
     return jacobian + np.eye(n2)
 
 

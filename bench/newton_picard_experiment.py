@@ -131,13 +131,14 @@ def variant(broyden: bool, write_above: float, secant: bool = False):
     return type("VariantNewtonPicard", (NewtonPicard,), {"corrector": corrector})
 
 
-def restart_with_consistent_accelerations(formulation) -> None:
+def restart_with_consistent_accelerations(formulation, t: float | None = None) -> None:
     """Restart Exudyn's integrator from the present (corrected) state with accelerations consistent
     with it: the state becomes the system's initial state and the solver recomputes its initial
-    accelerations (and generalized-alpha's algorithmic accelerations with them)."""
+    accelerations (and generalized-alpha's algorithmic accelerations with them). At time ``t``, or
+    where the integrator stands."""
     solver, simulation, mbs = formulation._solver, formulation._simulation, formulation.model.mbs
     data, current, initial = mbs.systemData, exu.ConfigurationType.Current, exu.ConfigurationType.Initial
-    t = float(solver.it.currentTime)
+    t = float(solver.it.currentTime) if t is None else t
     data.SetODE2Coordinates(data.GetODE2Coordinates(current), initial)
     data.SetODE2Coordinates_t(data.GetODE2Coordinates_t(current), initial)
     data.SetAECoordinates(data.GetAECoordinates(current), initial)

@@ -58,19 +58,6 @@ def root_compliance(psi_rad, params: SwashplateParameters) -> np.ndarray:
     return (np.eye(BLADES) / params.pitch_link_stiffness_N_per_m + swash) / params.pitch_horn_arm_m**2
 
 
-def collective_stiffness_share(params: SwashplateParameters, samples: int = 360) -> float:
-    """The blade-root stiffness under collective loading (all four blades pitched alike, Fig. 19's
-    collective case), averaged over blade 1's azimuth, as a share of the pitch link's alone, k_pl h^2.
-
-    The plate and servos are in series with the link, so the share is below 1 (0.67 for the
-    UH-60A); the collective stiffness varies around the azimuth because the three servos are not
-    symmetric about the shaft.
-    """
-    psi = np.linspace(0.0, 2.0 * np.pi, samples, endpoint=False)
-    collective = 1.0 / root_compliance(psi, params)[:, 0, :].sum(axis=1)
-    return float(collective.mean() / (params.pitch_link_stiffness_N_per_m * params.pitch_horn_arm_m**2))
-
-
 @dataclass(frozen=True, eq=False)
 class StaticResponse:
     """Static response of one load case around the azimuth.
@@ -104,3 +91,16 @@ def static_response(case: StaticLoadCase, psi_rad, params: SwashplateParameters)
     blade_azimuth = np.mod(psi + 2 * np.pi * case.measured_blade / BLADES, 2 * np.pi)
     return StaticResponse(case, psi, blade_azimuth, (moments - baseline)[case.measured_blade] / increment,
                           twist, q @ servo_rows(params).T)
+
+
+def collective_stiffness_share(params: SwashplateParameters, samples: int = 360) -> float:
+    """The blade-root stiffness under collective loading (all four blades pitched alike, Fig. 19's
+    collective case), averaged over blade 1's azimuth, as a share of the pitch link's alone, k_pl h^2.
+
+    The plate and servos are in series with the link, so the share is below 1 (0.67 for the
+    UH-60A); the collective stiffness varies around the azimuth because the three servos are not
+    symmetric about the shaft.
+    """
+    psi = np.linspace(0.0, 2.0 * np.pi, samples, endpoint=False)
+    collective = static_response(STATIC_CASES[0], psi, params).stiffness_Nm_per_rad
+    return float(collective.mean() / (params.pitch_link_stiffness_N_per_m * params.pitch_horn_arm_m**2))
