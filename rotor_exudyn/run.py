@@ -23,7 +23,8 @@ from rotor_exudyn.flight import (
     flight_airloads, solve_flight,
 )
 from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
-from rotor_exudyn.flight.newton_picard import SPECTRAL_RADIUS, SWASHPLATE_SPECTRAL_RADIUS, NewtonPicard, follower_steps
+from rotor_exudyn.flight.newton_picard import (LINEARISED_REVOLUTION, SPECTRAL_RADIUS, SWASHPLATE_SPECTRAL_RADIUS, NewtonPicard,
+                                               follower_steps)
 from rotor_exudyn.inputs import CaseError, RotorCase, load_case
 from rotor_exudyn.multibody.formulation import MultibodyFormulation, MultibodySolverSettings
 from rotor_exudyn.analysis.servo_loads import SERVOS, ServoLoads, write_servo_loads
@@ -186,7 +187,8 @@ def _build(name: str, rotor_case: RotorCase, flight: FlightCase, settings: Fligh
 def newton_picard(model: MultibodyFormulation, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings,
                   target: TrimTarget) -> NewtonPicard:
     """The Newton-Picard corrector of a multibody rotor, with the modal FEM's one-revolution map
-    of the same blade and flight from blade 1's azimuth (the other blades follow blade 1).
+    of the same blade and flight from blade 1's azimuth (the other blades follow blade 1); a single
+    blade replaces it by its own, linearised along its third corrected revolution.
 
     On the swashplate the FEM's root spring is the control system as the blades see it pitching
     together: the pitch link in series with the plate and servos (``collective_stiffness_share``,
@@ -206,7 +208,11 @@ def newton_picard(model: MultibodyFormulation, rotor_case: RotorCase, flight: Fl
                         "the modal FEM's one-revolution map") from error
     blades = model.model.blades
     passing = follower_steps(blades, settings.steps_per_rev)
-    return NewtonPicard(model, fem.revolution_map(target, blades[0].azimuth_offset_rad, passing_steps=passing))
+    revolution_map = fem.revolution_map(target, blades[0].azimuth_offset_rad, passing_steps=passing)
+    # A single blade takes its own map from its third corrected revolution; on the plate the
+    # followers are set from the lead, which the lead's tangent does not know.
+    linearised = LINEARISED_REVOLUTION if len(blades) == 1 else None
+    return NewtonPicard(model, revolution_map, linearised_revolution=linearised)
 
 
 def check_consistent(rotor_case: RotorCase, flight: FlightCase) -> None:

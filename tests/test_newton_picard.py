@@ -143,20 +143,20 @@ def test_the_revolution_map_predicts_the_modal_fems_next_revolution(uh60a, start
         assert np.linalg.norm(passed[1][step] - passed[0][step] - predicted) < 1e-7 * np.linalg.norm(predicted), step
 
 
-def test_newton_picard_reaches_the_marchs_periodic_state_in_half_the_revolutions(uh60a):
-    """Counter 9017: the corrected march converges in at most 13 revolutions (12 measured; the
-    march: 26), trimmed to 2e-4 deg (every revolution steps the controls on the predicted periodic
-    pitch: 2e-5 deg left), and one more revolution without a correction changes it by less than
-    the periodicity tolerance (9e-4 measured). Its loads agree with the march's to 2.5e-3 of each
-    group's scale (1.3e-3 measured): the march's own error against a reference trimmed to 1e-3 deg
-    is 8.9e-4 (trimmed to 0.01 deg), Newton-Picard's 8e-4, and its spectral radius of 0.6 moves
-    the periodic state by 7e-4 (docs/periodic_solution.md)."""
+def test_newton_picard_reaches_the_marchs_periodic_state_in_at_most_10_revolutions(uh60a):
+    """Counter 9017: the corrected march, with the blade's own map from its third corrected
+    revolution, converges in at most 10 revolutions (10 measured; the march: 26), trimmed to 2e-4
+    deg (every revolution steps the controls on the predicted periodic pitch), and one more
+    revolution without a correction changes it by less than the periodicity tolerance. Its loads
+    agree with the march's to 2.5e-3 of each group's scale: the march's own error against a
+    reference trimmed to 1e-3 deg is 8.9e-4 (trimmed to 0.01 deg), Newton-Picard's 1.9e-4, and its
+    spectral radius of 0.6 moves the periodic state by 7e-4 (docs/periodic_solution.md)."""
     rotor, flight = uh60a
     target = TrimTarget.from_controls(flight.spec.controls)
     settings = FlightSettings(progress=False, periodic_method="newton-picard")
     blade = build_formulation("multibody", rotor, flight, settings, 1)
     solution = solve_flight(blade, target, settings, accelerator=newton_picard(blade, rotor, flight, settings, target))
-    assert solution.converged and solution.revolutions <= 13
+    assert solution.converged and solution.revolutions <= 10
     np.testing.assert_allclose(solution.trim.error_rad, 0.0, atol=np.radians(2e-4))
     monitor = PeriodicityMonitor(settings.harmonics)
     monitor.update(solution.loads[0])

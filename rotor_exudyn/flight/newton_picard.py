@@ -40,6 +40,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import exudyn as exu
 import numpy as np
 
 from rotor_exudyn.analysis.blade_loads import BladeLoads
@@ -47,6 +48,9 @@ from rotor_exudyn.fem.formulation import RevolutionMap
 from rotor_exudyn.fem.mesh import DOFS_PER_NODE, INTERNAL_PER_ELEMENT, NODE_DOFS
 from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
 from rotor_exudyn.multibody.state import NodeStates, node_change, read_node_states, write_node_rotations, write_node_states
+from rotor_exudyn.multibody.tangent import DIFFERENCE_STEP, StateChanges, read_state
+
+CURRENT, START_OF_STEP = exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep
 
 # Multipliers above this are solved for; the rest decay in the march (measured on 8534: 0.85 or
 # 0.7 leave modes of 0.69-0.78 that converge far slower; 0.3 or all 24 directions do not do better).
@@ -66,6 +70,12 @@ SPECTRAL_RADIUS = 0.6
 # revolutions at 0.8 (counters 9017 / 8534, 75 kg): at 0.6 the servo loads' peak to peak was
 # 0.8 / 1.1 % off and blade 1's harmonics 1.0e-3 / 4.2e-3; at 0.8 0.25 / 0.5 % and 3.0e-4 / 2.1e-3.
 SWASHPLATE_SPECTRAL_RADIUS = 0.8
+# The nominal revolution whose tangent gives a single blade its own map (the third: measured on
+# 8534 / 9017, the first stops at 10 / 9 revolutions with 9017 0.65 % off the reference in peak to
+# peak, the second at 9 / 9 with 9017 0.25 % off, the third at 10 / 10 within 0.055 % and 3.1e-4).
+LINEARISED_REVOLUTION = 3
+# The largest nodal DOF of a modal change differenced on the write [m or rad] (rates: times Omega).
+WRITE_STEP = 1e-6
 
 _U, _V, _V_SLOPE, _W, _W_SLOPE, _PHI = (NODE_DOFS.index(name) for name in ("u", "v", "v_slope", "w", "w_slope", "phi"))
 
@@ -136,12 +146,58 @@ class BladeCorrector:
         self._dof_count = revolution_map.basis.shape[0]
         if self._dof_count + INTERNAL_PER_ELEMENT != (DOFS_PER_NODE + INTERNAL_PER_ELEMENT) * len(self._nodes):
             raise ValueError(f"the FEM map has {self._dof_count} DOFs, not those of the blade's {len(self._nodes)} nodes")
-        multipliers, vectors = np.linalg.eig(revolution_map.monodromy)
-        slow = np.abs(multipliers) > slow_multiplier
-        self.multipliers = multipliers[np.argsort(-np.abs(multipliers))]
-        self._right, self._left, self._mu = vectors[:, slow], np.linalg.inv(vectors)[slow], multipliers[slow]
+        self._slow_multiplier = slow_multiplier
+        self._use(revolution_map.monodromy)
         self._start: NodeStates | None = None
         self._end: NodeStates | None = None
+
+    def _use(self, monodromy: np.ndarray) -> None:
+        """Solve in the slow subspace of ``monodromy`` (2n, 2n) from here on."""
+        multipliers, vectors = np.linalg.eig(monodromy)
+        slow = np.abs(multipliers) > self._slow_multiplier
+        self.multipliers = multipliers[np.argsort(-np.abs(multipliers))]
+        self._right, self._left, self._mu = vectors[:, slow], np.linalg.inv(vectors)[slow], multipliers[slow]
+
+    def written_changes(self) -> StateChanges:
+        """Exudyn's coordinate and velocity changes per unit modal coordinate as ``write`` makes
+        them from the present state (differenced on the write, which is nonlinear in the
+        rotations; the state is restored). The accelerations are left as they are, as a
+        correction leaves them."""
+        data = self._mbs.systemData
+        saved = data.GetSystemState(CURRENT), data.GetSystemState(START_OF_STEP)
+        q0, v0, _ = read_state(data)
+        axes = read_node_states(self._mbs, self._hub, self._nodes, self._offset).axes
+        n2 = self.map.monodromy.shape[0]
+        dq, dv = np.zeros((q0.size, n2)), np.zeros((q0.size, n2))
+        for j in range(n2):
+            # The largest nodal DOF moves by WRITE_STEP (a rate: WRITE_STEP Omega).
+            size = WRITE_STEP / np.abs(self.map.basis[:, j % (n2 // 2)]).max() * (1.0 if j < n2 // 2 else self._omega)
+            change = np.zeros(n2)
+            change[j] = size
+            write_modal_change(self._mbs, self._hub, self._nodes, self._offset, self.map.basis, change, axes, self._omega)
+            q, v, _ = read_state(data)
+            dq[:, j], dv[:, j] = (q - q0) / size, (v - v0) / size
+            data.SetSystemState(saved[0], CURRENT)
+            data.SetSystemState(saved[1], START_OF_STEP)
+        return StateChanges.of_motion(dq, dv)
+
+    def adopt_map(self, changes: StateChanges) -> None:
+        """Solve with the blade's own one-revolution map from here on: ``changes``, carried from
+        ``written_changes`` at the revolution's start to its end, read and projected as a
+        revolution's change is (differenced; the state is restored)."""
+        data = self._mbs.systemData
+        q1, v1, _ = read_state(data)
+        end = read_node_states(self._mbs, self._hub, self._nodes, self._offset)
+        columns = []
+        for j in range(changes.q.shape[1]):
+            e = DIFFERENCE_STEP / np.abs(changes.q[:, j]).max()
+            data.SetODE2Coordinates((q1 + e * changes.q[:, j]).tolist(), CURRENT)
+            data.SetODE2Coordinates_t((v1 + e * changes.v[:, j]).tolist(), CURRENT)
+            moved = read_node_states(self._mbs, self._hub, self._nodes, self._offset)
+            columns.append(self._modal(node_change(moved, end, self._omega), end.axes) / e)
+        data.SetODE2Coordinates(q1.tolist(), CURRENT)
+        data.SetODE2Coordinates_t(v1.tolist(), CURRENT)
+        self._use(np.array(columns).T)
 
     def begin_revolution(self) -> None:
         self._start = read_node_states(self._mbs, self._hub, self._nodes, self._offset)
@@ -249,10 +305,16 @@ class NewtonPicard:
     settling_revolutions = SETTLING_REVOLUTIONS
     corrector = BladeCorrector
 
-    def __init__(self, formulation, revolution_map: RevolutionMap, slow_multiplier: float = SLOW_MULTIPLIER):
+    def __init__(self, formulation, revolution_map: RevolutionMap, slow_multiplier: float = SLOW_MULTIPLIER,
+                 linearised_revolution: int | None = None):
         """``revolution_map`` from blade 1's azimuth, with the states passed at the other blades'
-        azimuths (``follower_steps``)."""
+        azimuths (``follower_steps``). With ``linearised_revolution`` k, the k-th corrected
+        revolution carries its tangent along, and the lead's slow subspace comes from the blade's
+        own map from then on (a single blade only: the tangent does not know the followers)."""
         model = formulation.model
+        if linearised_revolution is not None and len(model.blades) > 1:
+            raise ValueError("the blade's own map is linearised for a single blade, not a rotor of followers")
+        self._formulation, self.linearised_revolution, self._corrected = formulation, linearised_revolution, 0
         lead, *others = model.blades
         self._omega = model.case.rotor.omega_rad_s
         self.lead = self.corrector(model.mbs, model.hub_node, lead, self._omega, revolution_map, slow_multiplier)
@@ -267,11 +329,17 @@ class NewtonPicard:
     def begin_revolution(self):
         """Read the lead's start state; the per-step hook ``observe(azimuth_deg)`` for the
         formulation, or None for a single blade."""
+        self._corrected += 1
         self.lead.begin_revolution()
+        if self._corrected == self.linearised_revolution:
+            self._formulation.carry_tangent(self.lead.written_changes())
         return None if self.followers is None else self.followers.observe
 
     def finish_revolution(self, loads: BladeLoads, target: TrimTarget, trim_jacobian: np.ndarray) -> NewtonPicardStep:
         """Write the lead's correction towards the periodic state and set the followers; the control step."""
+        if self._corrected == self.linearised_revolution:
+            self.lead.adopt_map(self._formulation.take_tangent())
+            self.multipliers = self.lead.multipliers
         residual, to_fixed_point = self.lead.to_fixed_point()
         predicted = pitch_harmonics(loads.root_pitch_rad) + self.lead.map.pitch_state @ to_fixed_point
         step = np.linalg.solve(trim_jacobian, target.as_array() - predicted)

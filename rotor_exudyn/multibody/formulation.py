@@ -6,7 +6,8 @@ generalized-alpha solver. The solver is initialised once and stepped revolution 
 integration is exactly one continuous march: the algorithmic accelerations and the Jacobian carry
 over from one revolution to the next (measured: the same loads to 2e-12 relative as a single
 ``SolveDynamic`` call, at the same cost). Between revolutions the pipeline may change the controls
-and the settling damping.
+and the settling damping. A revolution may carry changes of its start state along
+(``carry_tangent``, ``multibody.tangent``): it is then stepped one step at a time, the same steps.
 
 Generalized-alpha with spectral radius 0.8 by default: without numerical dissipation the Newton
 iterations diverge after a few revolutions.
@@ -26,6 +27,7 @@ from rotor_exudyn.multibody.blade import blade_geometry
 from rotor_exudyn.multibody.loads import BladeInputs, ServoControl, make_pre_step, nodal_load_map
 from rotor_exudyn.multibody.outputs import interpolation_matrix, root_angles, station_moments
 from rotor_exudyn.multibody.rotor import RotorModel, precone_rotation, stiffness_damping_factor
+from rotor_exudyn.multibody.tangent import StateChanges, read_state, step_tangent
 from rotor_exudyn.swashplate.dynamics import servo_loads_from_motion
 from rotor_exudyn.swashplate.seven_dof import build_coupled_model, servo_pitch_jacobian
 
@@ -78,6 +80,7 @@ class MultibodyFormulation:
             build_coupled_model(plate.coupling.params, plate.coupling.mass_kg, plate.coupling.rotation_terms))
         self.last_servo_loads: ServoLoads | None = None
         self._settling: float | None = None   # build_rotor leaves the nominal damping in place
+        self._tangent: StateChanges | None = None
 
     # --- the Formulation protocol ----------------------------------------------------------
 
@@ -108,7 +111,7 @@ class MultibodyFormulation:
         self._solver.it.startTime = k * self.period_s
         self._solver.it.endTime = (k + 1) * self.period_s
         try:
-            success = self._solver.SolveSteps(mbs, self._simulation)
+            success = self._solve_revolution(mbs)
             error = ""
         except Exception as failure:   # Exudyn raises (its own types) or returns False on Newton failure
             # Ctrl-C surfaces inside the pre-step user function, which Exudyn wraps in its ModelError.
@@ -127,6 +130,35 @@ class MultibodyFormulation:
         if self.model.swashplate is not None:
             self.last_servo_loads = self._reader.servo_loads(mbs, k * self.period_s, self.step_s, controls)
         return self._reader.revolution(mbs, k * self.period_s, self.step_s)
+
+    def carry_tangent(self, changes: StateChanges) -> None:
+        """Carry ``changes`` of the state at the start of the next revolution along it
+        (``multibody.tangent``); ``take_tangent`` then returns them at its end."""
+        self._tangent = changes
+
+    def take_tangent(self) -> StateChanges:
+        """The changes carried along the last revolution, at its end."""
+        if self._tangent is None:
+            raise RuntimeError("take_tangent without carry_tangent before the revolution")
+        changes, self._tangent = self._tangent, None
+        return changes
+
+    def _solve_revolution(self, mbs) -> bool:
+        """The solver's steps from its start to its end time (a revolution) in one call; with a
+        tangent to carry, one step at a time."""
+        solver = self._solver
+        if self._tangent is None:
+            return solver.SolveSteps(mbs, self._simulation)
+        start, end = solver.it.startTime, solver.it.endTime
+        for i in range(int(round((end - start) / self.step_s))):
+            begin = read_state(mbs.systemData)
+            solver.it.startTime, solver.it.endTime = start + i * self.step_s, start + (i + 1) * self.step_s
+            if not solver.SolveSteps(mbs, self._simulation):
+                return False
+            self._tangent = step_tangent(solver, mbs, self._simulation, self.step_s, begin, self._tangent,
+                                         self.model.span_dampings, self.model.hub_angle_coordinate)
+        solver.it.startTime, solver.it.endTime = start, end
+        return True
 
     @property
     def newton_iterations_per_step(self) -> float:

@@ -1,0 +1,62 @@
+"""Experiment: Newton-Picard with the single blade's own one-revolution map, linearised along the
+k-th corrected revolution (``--linearised-revolution``; the pipeline uses
+``flight.newton_picard.LINEARISED_REVOLUTION``), revolution by revolution against a reference
+march (docs/periodic_solution.md, "The blade's own map, linearised").
+
+    .venv/bin/python bench/linearised_map_experiment.py 8534 --reference /tmp/ref_rho0.6_8534.pkl
+"""
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+from identified_map_experiment import describe
+from newton_picard_experiment import DATA, advance, reference_loads
+from rotor_exudyn.airloads.files import load_flight_case
+from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
+from rotor_exudyn.flight import FlightSettings
+from rotor_exudyn.flight.newton_picard import LINEARISED_REVOLUTION, SPECTRAL_RADIUS, NewtonPicard
+from rotor_exudyn.flight.periodicity import PeriodicityMonitor
+from rotor_exudyn.flight.section_loads import damper_force, flight_airloads
+from rotor_exudyn.flight.trim import TrimTarget
+from rotor_exudyn.inputs import load_case
+from rotor_exudyn.multibody.formulation import MultibodySolverSettings
+from rotor_exudyn.run import build_formulation
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("counter", choices=("8534", "9017"))
+    parser.add_argument("--reference", type=Path, default=None, help="pickle of the reference loads (read or written)")
+    parser.add_argument("--revolutions", type=int, default=12)
+    parser.add_argument("--linearised-revolution", type=int, default=LINEARISED_REVOLUTION,
+                        help="the corrected revolution whose tangent gives the map (0: the FEM's map throughout)")
+    args = parser.parse_args(argv)
+    rotor, flight = load_case(DATA / "blade.toml"), load_flight_case(DATA / f"c{args.counter}" / "case.toml")
+    target = TrimTarget.from_controls(flight.spec.controls)
+    reference = reference_loads(args.counter, SPECTRAL_RADIUS, args.reference)
+    settings = FlightSettings(progress=False)
+    fem = FemFormulation(rotor, FemInputs(airloads=flight_airloads(flight), damper_force_N=damper_force(flight)),
+                         flight.spec.damping, settings, FemSolverSettings(modes=10))
+    revolution_map = fem.revolution_map(target)
+    blade = build_formulation("multibody", rotor, flight, settings, 1,
+                              multibody_solver=MultibodySolverSettings(spectral_radius=SPECTRAL_RADIUS))
+    accelerator = NewtonPicard(blade, revolution_map, linearised_revolution=args.linearised_revolution or None)
+    print("FEM's multipliers |mu| (cycles/rev):", describe(accelerator.multipliers))
+    controls = np.array(blade.initial_controls(target), dtype=float)
+    monitor = PeriodicityMonitor(settings.harmonics)
+    linearised = accelerator.settling_revolutions + args.linearised_revolution
+    for revolution in range(1, args.revolutions + 1):
+        nominal = revolution > accelerator.settling_revolutions
+        start = time.perf_counter()
+        controls, line = advance(blade, accelerator, revolution, nominal, controls, settings, target, monitor, reference)
+        print(line + (f"; linearised in {time.perf_counter() - start:.1f} s" if revolution == linearised else ""), flush=True)
+        if revolution == linearised:
+            print("the blade's own multipliers |mu| (cycles/rev):", describe(accelerator.multipliers))
+
+
+if __name__ == "__main__":
+    main()

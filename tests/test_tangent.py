@@ -1,0 +1,118 @@
+"""The tangent of the multibody blade's time integration (``rotor_exudyn.multibody.tangent``),
+against marches from a changed state differenced on the same blade."""
+from pathlib import Path
+
+import exudyn as exu
+import numpy as np
+import pytest
+
+from rotor_exudyn.airloads.files import load_flight_case
+from rotor_exudyn.flight import FlightSettings
+from rotor_exudyn.flight.trim import TrimTarget
+from rotor_exudyn.inputs import load_case
+from rotor_exudyn.multibody.state import write_node_rotations
+from rotor_exudyn.multibody.tangent import StateChanges
+from rotor_exudyn.run import build_formulation
+
+DATA = Path(__file__).resolve().parent.parent / "data" / "uh60a"
+CURRENT, START_OF_STEP, INITIAL = (exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep,
+                                   exu.ConfigurationType.Initial)
+STEPS = 90   # a quarter of a revolution
+
+
+def _state(blade):
+    data = blade.model.mbs.systemData
+    return [np.array(get(CURRENT)) for get in (data.GetODE2Coordinates, data.GetODE2Coordinates_t,
+                                               data.GetODE2Coordinates_tt)] + [np.array(blade._solver.GetAAlgorithmic())]
+
+
+def _restart(blade, t):
+    """Restart the integrator at ``t`` from the present state, with consistent accelerations (the
+    algorithmic ones with them): the only way to start two marches from the same integrator state."""
+    mbs, data = blade.model.mbs, blade.model.mbs.systemData
+    data.SetODE2Coordinates(data.GetODE2Coordinates(CURRENT), INITIAL)
+    data.SetODE2Coordinates_t(data.GetODE2Coordinates_t(CURRENT), INITIAL)
+    data.SetAECoordinates(data.GetAECoordinates(CURRENT), INITIAL)
+    data.SetTime(t, INITIAL)
+    blade._solver.InitializeSolverInitialConditions(mbs, blade._simulation)
+    blade._solver.it.currentTime = t
+    data.SetTime(t, CURRENT)
+
+
+def _march(blade, t, steps):
+    solver = blade._solver
+    solver.it.startTime, solver.it.endTime = t, t + steps * blade.step_s
+    assert solver.SolveSteps(blade.model.mbs, blade._simulation)
+
+
+@pytest.fixture(scope="module")
+def blade_after_a_revolution():
+    rotor, flight = load_case(DATA / "blade.toml"), load_flight_case(DATA / "c8534" / "case.toml")
+    settings = FlightSettings(progress=False)
+    blade = build_formulation("multibody", rotor, flight, settings, 1)
+    controls = blade.initial_controls(TrimTarget.from_controls(flight.spec.controls))
+    blade.advance_revolution(controls, None)
+    # Tight Newton steps, so that the differenced marches hold the perturbation, not Newton's error.
+    blade._simulation.timeIntegration.newton.relativeTolerance = 1e-10
+    blade._simulation.timeIntegration.newton.maxIterations = 50
+    blade._simulation.solution.sensors.active = False
+    return blade
+
+
+def test_the_tangent_of_a_quarter_revolution_is_the_derivative_of_the_march(blade_after_a_revolution):
+    """A lag-and-flap bending rate of 0.01 mrad/s per metre of span times Omega at the start of a
+    quarter revolution under the 8534 airloads, restarted with consistent accelerations: its effect
+    at the end, from two marches, against the tangent carried along the first. They agree to 5e-5
+    of the change in coordinates and 1e-4 in velocities (measured 2.5e-5 and 5.8e-5): the
+    differenced marches' nonlinearity, ten times larger at ten times the change; a tenth of it
+    meets Newton's own error (6e-6 and 4.5e-5). With one Newton iteration per step instead of two
+    the tangent was 5000 times off."""
+    blade = blade_after_a_revolution
+    model, mbs = blade.model, blade.model.mbs
+    data, t0 = mbs.systemData, blade.period_s
+    lead, omega = model.blades[0], model.case.rotor.omega_rad_s
+    saved = data.GetSystemState(CURRENT)
+
+    def from_saved():
+        data.SetSystemState(saved, CURRENT)
+        data.SetSystemState(saved, START_OF_STEP)
+
+    def restart():
+        # A restart computes accelerations from the loads in place, which the pre-step function
+        # set for the last step marched (the span dampers' from its state): march the same steps
+        # from the same restart before every restart.
+        state = data.GetSystemState(CURRENT)
+        from_saved()
+        _restart(blade, t0)
+        _march(blade, t0, STEPS)
+        data.SetSystemState(state, CURRENT)
+        data.SetSystemState(state, START_OF_STEP)
+        _restart(blade, t0)
+
+    from_saved()
+    restart()
+    start = _state(blade)
+    _march(blade, t0, STEPS)
+    end = _state(blade)
+
+    from_saved()
+    radius = np.linalg.norm(np.array([mbs.GetNodeOutput(n, exu.OutputVariableType.Position) for n in lead.beam.nodes]), axis=1)
+    span = (radius - radius[0])[:, None]
+    turns = 1e-5 * span * np.array([0.0, 0.5, 1.0])                  # bending in flap and lag [rad]
+    write_node_rotations(mbs, model.hub_node, lead.beam.nodes, np.zeros_like(turns), omega * turns, omega, lead.azimuth_offset_rad)
+    restart()
+    changed = _state(blade)
+    _march(blade, t0, STEPS)
+    differenced = [after - before for after, before in zip(_state(blade), end)]
+
+    from_saved()
+    restart()
+    blade.carry_tangent(StateChanges(*[(c - s)[:, None] for c, s in zip(changed, start)]))
+    solver = blade._solver
+    solver.it.startTime, solver.it.endTime = t0, t0 + STEPS * blade.step_s
+    assert blade._solve_revolution(mbs)
+    tangent = blade.take_tangent()
+    for name, carried, marched, tolerance in (("q", tangent.q, differenced[0], 5e-5), ("v", tangent.v, differenced[1], 1e-4)):
+        error = np.abs(carried[:, 0] - marched).max() / np.abs(marched).max()
+        assert error < tolerance, (name, error)
+
