@@ -21,6 +21,14 @@ control step, and the difference between the fixed point and the present state i
 blade (``multibody.state``). Before, ``SETTLING_REVOLUTIONS`` revolutions with the settling damping
 take down the start-up, which is too large for a linear map.
 
+A single blade replaces the FEM's map by its own from its ``LINEARISED_REVOLUTION``-th corrected
+revolution on: that revolution carries the tangent of Exudyn's integration along for the 24 modal
+directions (``multibody.tangent``), and the map is the change read at its end per direction written
+at its start (``BladeCorrector.written_changes``, ``adopt_map``). The FEM's map is only a model of
+the blade (a mode of 0.39 in it is 0.77 in the blade's own, measured), and with it Newton-Picard
+needed 12-13 revolutions; with the blade's own, 10. The FEM's map still gives the sensitivities to
+the controls and of the root pitch.
+
 A rotor of identical blades has one periodic state, a fraction of a revolution apart from blade
 to blade: blade k at azimuth psi is where blade 1 was at psi. So only blade 1 (the lead) is
 corrected; after each revolution every other blade is set to the state the lead had when it passed
