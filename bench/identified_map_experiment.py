@@ -24,18 +24,10 @@ from pathlib import Path
 import exudyn as exu
 import numpy as np
 
-from newton_picard_experiment import DATA, advance, reference_loads, restart_with_consistent_accelerations
-from rotor_exudyn.airloads.files import load_flight_case
-from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
-from rotor_exudyn.flight import FlightSettings
-from rotor_exudyn.flight.newton_picard import SPECTRAL_RADIUS, NewtonPicard, write_modal_change
+from newton_picard_experiment import advance, restart_with_consistent_accelerations, single_blade
+from rotor_exudyn.flight.newton_picard import NewtonPicard, write_modal_change
 from rotor_exudyn.flight.periodicity import PeriodicityMonitor
-from rotor_exudyn.flight.section_loads import damper_force, flight_airloads
-from rotor_exudyn.flight.trim import TrimTarget
-from rotor_exudyn.inputs import load_case
-from rotor_exudyn.multibody.formulation import MultibodySolverSettings
 from rotor_exudyn.multibody.state import node_change, read_node_states
-from rotor_exudyn.run import build_formulation
 
 CURRENT, START_OF_STEP = exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep
 
@@ -122,15 +114,7 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
     if args.identify_after <= NewtonPicard.settling_revolutions:
         parser.error("identify after the settling revolutions (at the rotor's own damping)")
-    rotor, flight = load_case(DATA / "blade.toml"), load_flight_case(DATA / f"c{args.counter}" / "case.toml")
-    target = TrimTarget.from_controls(flight.spec.controls)
-    reference = reference_loads(args.counter, SPECTRAL_RADIUS, args.reference)
-    settings = FlightSettings(progress=False)
-    fem = FemFormulation(rotor, FemInputs(airloads=flight_airloads(flight), damper_force_N=damper_force(flight)),
-                         flight.spec.damping, settings, FemSolverSettings(modes=10))
-    revolution_map = fem.revolution_map(target)
-    blade = build_formulation("multibody", rotor, flight, settings, 1,
-                              multibody_solver=MultibodySolverSettings(spectral_radius=SPECTRAL_RADIUS))
+    target, reference, settings, revolution_map, blade = single_blade(args.counter, args.reference)
     accelerator = NewtonPicard(blade, revolution_map)
     lead = accelerator.lead
     print("FEM's multipliers |mu| (cycles/rev):      ", describe(np.linalg.eigvals(revolution_map.monodromy)))

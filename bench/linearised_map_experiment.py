@@ -14,17 +14,9 @@ from pathlib import Path
 import numpy as np
 
 from identified_map_experiment import describe
-from newton_picard_experiment import DATA, advance, reference_loads
-from rotor_exudyn.airloads.files import load_flight_case
-from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
-from rotor_exudyn.flight import FlightSettings
-from rotor_exudyn.flight.newton_picard import LINEARISED_REVOLUTION, SPECTRAL_RADIUS, NewtonPicard
+from newton_picard_experiment import advance, single_blade
+from rotor_exudyn.flight.newton_picard import LINEARISED_REVOLUTION, NewtonPicard
 from rotor_exudyn.flight.periodicity import PeriodicityMonitor
-from rotor_exudyn.flight.section_loads import damper_force, flight_airloads
-from rotor_exudyn.flight.trim import TrimTarget
-from rotor_exudyn.inputs import load_case
-from rotor_exudyn.multibody.formulation import MultibodySolverSettings
-from rotor_exudyn.run import build_formulation
 
 
 def main(argv=None) -> None:
@@ -35,15 +27,7 @@ def main(argv=None) -> None:
     parser.add_argument("--linearised-revolution", type=int, default=LINEARISED_REVOLUTION,
                         help="the corrected revolution whose tangent gives the map (0: the FEM's map throughout)")
     args = parser.parse_args(argv)
-    rotor, flight = load_case(DATA / "blade.toml"), load_flight_case(DATA / f"c{args.counter}" / "case.toml")
-    target = TrimTarget.from_controls(flight.spec.controls)
-    reference = reference_loads(args.counter, SPECTRAL_RADIUS, args.reference)
-    settings = FlightSettings(progress=False)
-    fem = FemFormulation(rotor, FemInputs(airloads=flight_airloads(flight), damper_force_N=damper_force(flight)),
-                         flight.spec.damping, settings, FemSolverSettings(modes=10))
-    revolution_map = fem.revolution_map(target)
-    blade = build_formulation("multibody", rotor, flight, settings, 1,
-                              multibody_solver=MultibodySolverSettings(spectral_radius=SPECTRAL_RADIUS))
+    target, reference, settings, revolution_map, blade = single_blade(args.counter, args.reference)
     accelerator = NewtonPicard(blade, revolution_map, linearised_revolution=args.linearised_revolution or None)
     print("FEM's multipliers |mu| (cycles/rev):", describe(accelerator.multipliers))
     controls = np.array(blade.initial_controls(target), dtype=float)

@@ -157,6 +157,20 @@ def reference_loads(counter: str, spectral_radius: float, path: Path | None):
     return loads
 
 
+def single_blade(counter: str, reference_path: Path | None):
+    """(flight's trim target, reference loads, settings, the modal FEM's map, the multibody blade at
+    the corrections' spectral radius) for one of the bundled flights."""
+    rotor, flight = load_case(DATA / "blade.toml"), load_flight_case(DATA / f"c{counter}" / "case.toml")
+    target = TrimTarget.from_controls(flight.spec.controls)
+    reference = reference_loads(counter, SPECTRAL_RADIUS, reference_path)
+    settings = FlightSettings(progress=False)
+    fem = FemFormulation(rotor, FemInputs(airloads=flight_airloads(flight), damper_force_N=damper_force(flight)),
+                         flight.spec.damping, settings, FemSolverSettings(modes=10))
+    blade = build_formulation("multibody", rotor, flight, settings, 1,
+                              multibody_solver=MultibodySolverSettings(spectral_radius=SPECTRAL_RADIUS))
+    return target, reference, settings, fem.revolution_map(target), blade
+
+
 def worst_group(loads, reference) -> str:
     """The signal group with the largest peak-to-peak difference (of its group's largest)."""
     groups = reference.signal_groups()
