@@ -63,8 +63,9 @@ def add_cli(commands) -> None:
     add_march_arguments(run)
     run.add_argument("--periodic", choices=PERIODIC_METHODS, default="march",
                      help="how the periodic state is found: march (settle, then march until periodic) or newton-picard "
-                          "(corrections from the modal FEM's one-revolution map; the multibody formulation, with or without "
-                          "--swashplate; docs/periodic_solution.md) [march]")
+                          "(corrections from the modal FEM's one-revolution map, a single blade's from its own, linearised, from the "
+                          "sixth revolution; the multibody formulation, with or without --swashplate; "
+                          "docs/periodic_solution.md) [march]")
     plate = run.add_argument_group("swashplate", "the four-blade rotor on the swashplate-servo subsystem (multibody only)")
     plate.add_argument("--swashplate", action="store_true",
                        help="put every blade's pitch link on the swashplate, trimmed by the three servo extensions; adds "
