@@ -184,6 +184,10 @@ def _build(name: str, rotor_case: RotorCase, flight: FlightCase, settings: Fligh
     return MultibodyFormulation(model, inputs, settings, multibody_solver)
 
 
+class NoModalMap(CaseError):
+    """The modal FEM cannot model the blade, so Newton-Picard has no map to start from."""
+
+
 def newton_picard(model: MultibodyFormulation, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings,
                   target: TrimTarget) -> NewtonPicard:
     """The Newton-Picard corrector of a multibody rotor, with the modal FEM's one-revolution map
@@ -204,8 +208,8 @@ def newton_picard(model: MultibodyFormulation, rotor_case: RotorCase, flight: Fl
     try:
         fem = build_formulation("modal", rotor_case, flight, replace(settings, progress=False), 1)
     except CaseError as error:   # a blade the modal FEM cannot model has no map to correct with
-        raise CaseError(error.path, error.where, f"{error.problem}: --periodic newton-picard corrects the blade with "
-                        "the modal FEM's one-revolution map") from error
+        raise NoModalMap(error.path, error.where, f"{error.problem}: --periodic newton-picard corrects the blade with "
+                         "the modal FEM's one-revolution map") from error
     blades = model.model.blades
     passing = follower_steps(blades, settings.steps_per_rev)
     revolution_map = fem.revolution_map(target, blades[0].azimuth_offset_rad, passing_steps=passing)

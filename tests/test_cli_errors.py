@@ -279,6 +279,28 @@ def test_newton_picard_on_a_blade_the_modal_fem_cannot_model_is_an_input_error(t
     assert not (tmp_path / "o").exists()
 
 
+def test_the_default_periodic_method_marches_a_blade_the_modal_fem_cannot_model_and_says_so(tmp_path, capsys):
+    """``--periodic auto`` (the default) would correct a single multibody blade; where the modal FEM
+    has no map of it (it puts the hinges at the first station of the table, the multibody blade
+    need not), the run marches instead and the summary names the march."""
+    blade = copied_blade(tmp_path, hinge_offset_m="0.35")
+    code = main(["run", "--blade", str(blade), "--max-revolutions", "1", "--out", str(tmp_path / "o")])
+    out = capsys.readouterr().out
+    assert code == 4 and "marching instead" in out and "newton-picard corrects the blade" in out
+    assert json.loads((tmp_path / "o" / "summary.json").read_text())["periodic_method"] == "march"
+
+
+@pytest.mark.parametrize("formulation, swashplate, method", [
+    ("multibody", False, "newton-picard"), ("multibody", True, "march"), ("fem", False, "march"), ("modal", False, "march"),
+])
+def test_the_default_periodic_method_corrects_only_a_single_multibody_blade(formulation, swashplate, method):
+    from rotor_exudyn.cli.run import periodic_method
+
+    coupling = object() if swashplate else None
+    assert periodic_method("auto", formulation, coupling) == method
+    assert periodic_method("march", formulation, coupling) == "march"
+
+
 def test_a_rotor_case_whose_pitch_links_differ_from_the_swashplate_files_is_an_input_error(tmp_path, capsys):
     """The pitch links are stated once, in the rotor case the swashplate file names; a run with
     another rotor case must agree with it or stop before any work."""

@@ -21,7 +21,8 @@ from rotor_exudyn.flight import FlightSettings
 from rotor_exudyn.flight.solution import PERIODIC_METHODS
 from rotor_exudyn.inputs.swashplate import load_parameters
 from rotor_exudyn.multibody.swashplate import SwashplateCoupling
-from rotor_exudyn.run import FORMULATIONS, FlightRun, FlightRunError, FlightRunInterrupted, run_flight, summary, write_run
+from rotor_exudyn.run import (FORMULATIONS, FlightRun, FlightRunError, FlightRunInterrupted, NoModalMap, run_flight, summary,
+                              write_run)
 
 DATA = Path(__file__).resolve().parent.parent.parent / "data" / "uh60a"
 DEFAULT_CASE = DATA / "c8534" / "case.toml"
@@ -61,11 +62,12 @@ def add_cli(commands) -> None:
     run.add_argument("--out", metavar="DIR", type=Path, default=Path("results/uh60a_c8534"), help="output folder, replaced whole [results/uh60a_c8534]")
     run.add_argument("--json", metavar="PATH", type=Path, help="also write the JSON summary here [OUT/summary.json only]")
     add_march_arguments(run)
-    run.add_argument("--periodic", choices=PERIODIC_METHODS, default="march",
-                     help="how the periodic state is found: march (settle, then march until periodic) or newton-picard "
+    run.add_argument("--periodic", choices=("auto", *PERIODIC_METHODS), default="auto",
+                     help="how the periodic state is found: march (settle, then march until periodic), newton-picard "
                           "(corrections from the modal FEM's one-revolution map, a single blade's from its own, linearised, from the "
                           "sixth revolution; the multibody formulation, with or without --swashplate; "
-                          "docs/periodic_solution.md) [march]")
+                          "docs/periodic_solution.md) or auto: newton-picard for a single multibody blade the modal FEM can "
+                          "model, the march otherwise [auto]")
     plate = run.add_argument_group("swashplate", "the four-blade rotor on the swashplate-servo subsystem (multibody only)")
     plate.add_argument("--swashplate", action="store_true",
                        help="put every blade's pitch link on the swashplate, trimmed by the three servo extensions; adds "
@@ -81,13 +83,20 @@ def _run(args) -> int:
     check_output_dir(args.out)
     if args.json is not None:
         check_output_file(args.json, "--json")
-    settings = replace(march_settings(args), periodic_method=args.periodic)
     coupling = _swashplate(args)
     if args.periodic == "newton-picard" and args.formulation != "multibody":
         raise UsageError(f"--periodic newton-picard corrects the multibody formulation, not --formulation {args.formulation}")
+    settings = replace(march_settings(args), periodic_method=periodic_method(args.periodic, args.formulation, coupling))
     try:
-        run = run_flight(args.blade, args.case, args.formulation, settings, check_thrust_weight=not args.allow_thrust_mismatch,
-                         swashplate=coupling)
+        try:
+            run = run_flight(args.blade, args.case, args.formulation, settings,
+                             check_thrust_weight=not args.allow_thrust_mismatch, swashplate=coupling)
+        except NoModalMap as error:
+            if args.periodic != "auto":
+                raise
+            print(f"note: {error}; marching instead (--periodic march)")
+            run = run_flight(args.blade, args.case, args.formulation, replace(settings, periodic_method="march"),
+                             check_thrust_weight=not args.allow_thrust_mismatch, swashplate=coupling)
     except FlightRunError as error:
         print(f"rotor-exudyn: {error}", file=sys.stderr)
         if error.partial is not None:
@@ -107,6 +116,17 @@ def _run(args) -> int:
     if solution.synthetic_inputs:
         print("note: the inputs are SYNTHETIC stand-ins, not flight data (see their provenance lines)")
     return EXIT_OK if solution.converged else EXIT_NOT_CONVERGED
+
+
+def periodic_method(choice: str, formulation: str, swashplate: SwashplateCoupling | None) -> str:
+    """The periodic method of ``--periodic choice``. auto: Newton-Picard for a single multibody
+    blade (10 revolutions on the UH-60A flights, within 0.055 % of a 200-revolution reference in
+    peak to peak, against the march's 26-30 and 0.083 %), the march otherwise: the FEM formulations
+    have no corrections, and on the swashplate Newton-Picard is slower than the march without
+    plate mass (docs/periodic_solution.md)."""
+    if choice != "auto":
+        return choice
+    return "newton-picard" if formulation == "multibody" and swashplate is None else "march"
 
 
 def _swashplate(args) -> SwashplateCoupling | None:
