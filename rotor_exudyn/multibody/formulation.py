@@ -7,7 +7,9 @@ integration is exactly one continuous march: the algorithmic accelerations and t
 over from one revolution to the next (measured: the same loads to 2e-12 relative as a single
 ``SolveDynamic`` call, at the same cost). Between revolutions the pipeline may change the controls
 and the settling damping. A revolution may carry changes of its start state along
-(``carry_tangent``, ``multibody.tangent``): it is then stepped one step at a time, the same steps.
+(``carry_tangent``, ``multibody.tangent``): it is then stepped one step at a time (the same steps;
+after a quarter revolution the coordinates differ from a march in one call by 1e-7 of the largest,
+measured at Newton's tolerance 1e-10).
 
 Generalized-alpha with spectral radius 0.8 by default: without numerical dissipation the Newton
 iterations diverge after a few revolutions.
