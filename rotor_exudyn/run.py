@@ -73,7 +73,8 @@ class FlightRun:
     thrust: ThrustCheck
     swashplate: SwashplateCoupling | None = None   # the plate the pitch links ride on, if any
     servo_loads: ServoLoads | None = None          # its servo loads in the last revolution
-    multipliers: np.ndarray | None = None          # Newton-Picard: the modal FEM's Floquet multipliers, largest first
+    multipliers: np.ndarray | None = None          # Newton-Picard: its map's Floquet multipliers, largest first
+    multipliers_of: str | None = None              # whose map: "modal FEM" or "blade (linearised)"
 
 
 class FlightRunError(RuntimeError):
@@ -125,7 +126,8 @@ def run_flight(rotor_case: RotorCase | str | Path, flight: FlightCase | str | Pa
     def finished(solution: FlightSolution) -> FlightRun:
         servo = getattr(model, "last_servo_loads", None)
         multipliers = None if accelerator is None else accelerator.multipliers
-        return FlightRun(rotor_case, flight, settings, solution, thrust, swashplate, servo, multipliers)
+        source = None if accelerator is None else accelerator.map_source
+        return FlightRun(rotor_case, flight, settings, solution, thrust, swashplate, servo, multipliers, source)
 
     try:
         solution = solve_flight(model, target, settings, inputs_info(flight), accelerator)
@@ -326,6 +328,9 @@ def summary(run: FlightRun, failure: str | None = None) -> dict:
         pairs = [m for m in run.multipliers if m.imag >= 0.0][:NEWTON_PICARD_REPORTED]
         data["newton_picard_multipliers"] = [{"magnitude": float(abs(m)), "cycles_per_rev": float(np.angle(m) / (2.0 * np.pi))}
                                              for m in pairs]
+        # The blade's own map is a projection on the FEM's 24 coordinates: its lag multiplier (0.99-1.001 on the
+        # UH-60A flights) is not the blade's decay (0.86-0.96 a revolution, measured; docs/periodic_solution.md).
+        data["newton_picard_map"] = run.multipliers_of
     if failure is not None:
         data["failure"] = failure
     if solution.trim is not None:

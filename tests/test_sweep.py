@@ -143,3 +143,4 @@ def test_a_newton_picard_sweep_runs_each_case_with_the_corrections(tmp_path):
     for run in ("run0", "run1"):
         summary = json.loads((out / "runs" / run / "summary.json").read_text())
         assert summary["periodic_method"] == "newton-picard" and len(summary["newton_picard_multipliers"]) > 0
+        assert summary["newton_picard_map"] == "modal FEM"    # the blade's own comes from the sixth revolution

@@ -333,6 +333,7 @@ class NewtonPicard:
             if missing:
                 raise ValueError(f"the map has no passing states at steps {sorted(missing)}, where blade 1 passes the others")
         self.multipliers = self.lead.multipliers
+        self.map_source = "modal FEM"
 
     def begin_revolution(self):
         """Read the lead's start state; the per-step hook ``observe(azimuth_deg)`` for the
@@ -347,7 +348,7 @@ class NewtonPicard:
         """Write the lead's correction towards the periodic state and set the followers; the control step."""
         if self._corrected == self.linearised_revolution:
             self.lead.adopt_map(self._formulation.take_tangent())
-            self.multipliers = self.lead.multipliers
+            self.multipliers, self.map_source = self.lead.multipliers, "blade (linearised)"
         residual, to_fixed_point = self.lead.to_fixed_point()
         predicted = pitch_harmonics(loads.root_pitch_rad) + self.lead.map.pitch_state @ to_fixed_point
         step = np.linalg.solve(trim_jacobian, target.as_array() - predicted)
