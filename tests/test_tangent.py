@@ -60,13 +60,13 @@ def blade_after_a_revolution():
 
 
 def test_the_tangent_of_a_quarter_revolution_is_the_derivative_of_the_march(blade_after_a_revolution):
-    """A lag-and-flap bending rate of 0.01 mrad/s per metre of span times Omega at the start of a
+    """A lag-and-flap bending rate of 0.01 mrad/s per metre of span (times Omega) at the start of a
     quarter revolution under the 8534 airloads, restarted with consistent accelerations: its effect
     at the end, from two marches, against the tangent carried along the first. They agree to 5e-5
     of the change in coordinates and 1e-4 in velocities (measured 2.5e-5 and 5.8e-5): the
     differenced marches' nonlinearity, ten times larger at ten times the change; a tenth of it
     meets Newton's own error (6e-6 and 4.5e-5). With one Newton iteration per step instead of two
-    the tangent was 5000 times off."""
+    the tangent was 3300 times off here (measured)."""
     blade = blade_after_a_revolution
     model, mbs = blade.model, blade.model.mbs
     data, t0 = mbs.systemData, blade.period_s
