@@ -116,6 +116,11 @@ def run_flight(rotor_case: RotorCase | str | Path, flight: FlightCase | str | Pa
             raise ValueError(f"the swashplate couples the multibody rotor, not the {formulation} formulation")
         check_rotor_case(swashplate.params, rotor_case)
         blades = rotor_case.rotor.blades
+    if formulation == "multibody" and not rotor_case.root.states_pitch_link:
+        # Without a link the trim has nothing to move: it would step on a zero horn arm for every
+        # revolution there is (measured: 14.6 deg of trim error left after 40).
+        raise CaseError(rotor_case.source, "root", "the multibody flight imposes the controls through the pitch link: "
+                        "give pitch_horn_arm_m and control_stiffness_Nm_per_rad > 0")
     corrected = settings.periodic_method == "newton-picard"
     if corrected and formulation != "multibody":
         raise ValueError(f"newton-picard corrects the multibody formulation, not the {formulation} formulation")

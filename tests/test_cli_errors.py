@@ -271,11 +271,21 @@ def test_newton_picard_on_what_it_cannot_correct_is_a_usage_error(tmp_path, caps
 
 
 def test_newton_picard_on_a_blade_the_modal_fem_cannot_model_is_an_input_error(tmp_path, capsys):
-    """Without a control spring the FEM has no way to impose the controls, so there is no map to
-    correct the multibody blade with: exit 2 naming the blade file, nothing written."""
-    blade = copied_blade(tmp_path, control_stiffness_Nm_per_rad="0.0")
+    """With the hinge inboard of the first table station the FEM cannot model the blade (it puts
+    the hinges at the beam root), so there is no map to correct the multibody blade with: exit 2
+    naming the blade file, nothing written."""
+    blade = copied_blade(tmp_path, hinge_offset_m="0.35")
     code, err = run_cli(["run", "--blade", blade, "--periodic", "newton-picard", "--out", tmp_path / "o"], capsys)
     assert code == 2 and "newton-picard" in err and "blade.toml" in err
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("key, value", [("control_stiffness_Nm_per_rad", "0.0"), ("pitch_horn_arm_m", "0.0")])
+def test_a_multibody_flight_without_a_pitch_link_is_an_input_error(tmp_path, capsys, key, value):
+    """The multibody blade is trimmed through its pitch link; without one: exit 2 naming the file."""
+    blade = copied_blade(tmp_path, **{key: value})
+    code, err = run_cli(["run", "--blade", blade, "--periodic", "march", "--out", tmp_path / "o"], capsys)
+    assert code == 2 and "pitch link" in err and "blade.toml" in err
     assert not (tmp_path / "o").exists()
 
 
