@@ -24,7 +24,7 @@ from pathlib import Path
 import exudyn as exu
 import numpy as np
 
-from newton_picard_experiment import advance, restart_with_consistent_accelerations, single_blade
+from newton_picard_experiment import advance, single_blade
 from rotor_exudyn.flight.newton_picard import NewtonPicard, write_modal_change
 from rotor_exudyn.flight.periodicity import PeriodicityMonitor
 from rotor_exudyn.multibody.state import node_change, read_node_states
@@ -71,7 +71,7 @@ def identify(blade, corrector, k: int, size: float, newton_tolerance: float, kee
         if j >= 0:
             write_modal_change(mbs, model.hub_node, lead.beam.nodes, lead.azimuth_offset_rad, revolution_map.basis,
                                perturbation(revolution_map, j, size, omega), base.axes, omega)
-        restart_with_consistent_accelerations(blade, t0)
+        blade.restart_with_consistent_accelerations(t0)
         start = read()
         run_revolution(blade, k)
         starts.append(corrector._modal(node_change(start, base, omega), base.axes))
@@ -92,7 +92,7 @@ def identify(blade, corrector, k: int, size: float, newton_tolerance: float, kee
     blade._simulation.solution.sensors.active = True
     data.SetSystemState(saved, CURRENT)
     data.SetSystemState(saved, START_OF_STEP)
-    restart_with_consistent_accelerations(blade, t0)
+    blade.restart_with_consistent_accelerations(t0)
     return jacobian + np.eye(n2)
 
 

@@ -21,7 +21,6 @@ import pickle
 import time
 from pathlib import Path
 
-import exudyn as exu
 import numpy as np
 
 from bench_periodic import errors, reference_march
@@ -129,23 +128,6 @@ def variant(broyden: bool, write_above: float, secant: bool = False):
     corrector = (BroydenCorrector if broyden else SecantCorrector if secant
                  else type("Threshold", (ThresholdCorrector,), {"write_above": write_above}))
     return type("VariantNewtonPicard", (NewtonPicard,), {"corrector": corrector})
-
-
-def restart_with_consistent_accelerations(formulation, t: float | None = None) -> None:
-    """Restart Exudyn's integrator from the present (corrected) state with accelerations consistent
-    with it: the state becomes the system's initial state and the solver recomputes its initial
-    accelerations (and generalized-alpha's algorithmic accelerations with them). At time ``t``, or
-    where the integrator stands."""
-    solver, simulation, mbs = formulation._solver, formulation._simulation, formulation.model.mbs
-    data, current, initial = mbs.systemData, exu.ConfigurationType.Current, exu.ConfigurationType.Initial
-    t = float(solver.it.currentTime) if t is None else t
-    data.SetODE2Coordinates(data.GetODE2Coordinates(current), initial)
-    data.SetODE2Coordinates_t(data.GetODE2Coordinates_t(current), initial)
-    data.SetAECoordinates(data.GetAECoordinates(current), initial)
-    data.SetTime(t, initial)
-    solver.InitializeSolverInitialConditions(mbs, simulation)
-    solver.it.currentTime = t
-    data.SetTime(t, current)
 
 
 def reference_loads(counter: str, spectral_radius: float, path: Path | None):
@@ -260,7 +242,7 @@ def main(argv=None) -> None:
         nominal = revolution > args.settle
         controls, line = advance(blade, accelerator, revolution, nominal, controls, settings, target, monitor, reference)
         if nominal and args.consistent_accelerations:
-            restart_with_consistent_accelerations(blade)
+            blade.restart_with_consistent_accelerations()
         print(line, flush=True)
     print(f"multibody: {time.perf_counter() - start:.1f} s")
 

@@ -11,32 +11,17 @@ from rotor_exudyn.flight import FlightSettings
 from rotor_exudyn.flight.trim import TrimTarget
 from rotor_exudyn.inputs import load_case
 from rotor_exudyn.multibody.state import write_node_rotations
-from rotor_exudyn.multibody.tangent import StateChanges
+from rotor_exudyn.multibody.tangent import StateChanges, read_state
 from rotor_exudyn.run import build_formulation
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "uh60a"
-CURRENT, START_OF_STEP, INITIAL = (exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep,
-                                   exu.ConfigurationType.Initial)
+CURRENT, START_OF_STEP = exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep
 STEPS = 90   # a quarter of a revolution
 
 
 def _state(blade):
-    data = blade.model.mbs.systemData
-    return [np.array(get(CURRENT)) for get in (data.GetODE2Coordinates, data.GetODE2Coordinates_t,
-                                               data.GetODE2Coordinates_tt)] + [np.array(blade._solver.GetAAlgorithmic())]
-
-
-def _restart(blade, t):
-    """Restart the integrator at ``t`` from the present state, with consistent accelerations (the
-    algorithmic ones with them): the only way to start two marches from the same integrator state."""
-    mbs, data = blade.model.mbs, blade.model.mbs.systemData
-    data.SetODE2Coordinates(data.GetODE2Coordinates(CURRENT), INITIAL)
-    data.SetODE2Coordinates_t(data.GetODE2Coordinates_t(CURRENT), INITIAL)
-    data.SetAECoordinates(data.GetAECoordinates(CURRENT), INITIAL)
-    data.SetTime(t, INITIAL)
-    blade._solver.InitializeSolverInitialConditions(mbs, blade._simulation)
-    blade._solver.it.currentTime = t
-    data.SetTime(t, CURRENT)
+    """(q, v, a, a_alg): the integrator's state."""
+    return [*read_state(blade.model.mbs.systemData), np.array(blade._solver.GetAAlgorithmic())]
 
 
 def _march(blade, t, steps):
@@ -83,11 +68,11 @@ def test_the_tangent_of_a_quarter_revolution_is_the_derivative_of_the_march(blad
         # from the same restart before every restart.
         state = data.GetSystemState(CURRENT)
         from_saved()
-        _restart(blade, t0)
+        blade.restart_with_consistent_accelerations(t0)
         _march(blade, t0, STEPS)
         data.SetSystemState(state, CURRENT)
         data.SetSystemState(state, START_OF_STEP)
-        _restart(blade, t0)
+        blade.restart_with_consistent_accelerations(t0)
 
     from_saved()
     restart()

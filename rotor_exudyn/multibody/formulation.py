@@ -133,6 +133,23 @@ class MultibodyFormulation:
             self.last_servo_loads = self._reader.servo_loads(mbs, k * self.period_s, self.step_s, controls)
         return self._reader.revolution(mbs, k * self.period_s, self.step_s)
 
+    def restart_with_consistent_accelerations(self, t: float | None = None) -> None:
+        """Restart the integrator from the present state with accelerations consistent with it: the
+        state becomes the system's initial state and the solver recomputes its initial accelerations
+        (and generalized-alpha's algorithmic accelerations with them), at time ``t`` or where the
+        integrator stands. The only way to start two marches from the same integrator state: the
+        algorithmic accelerations cannot be set from Python."""
+        mbs, solver = self.model.mbs, self._solver
+        data, current, initial = mbs.systemData, exu.ConfigurationType.Current, exu.ConfigurationType.Initial
+        t = float(solver.it.currentTime) if t is None else t
+        data.SetODE2Coordinates(data.GetODE2Coordinates(current), initial)
+        data.SetODE2Coordinates_t(data.GetODE2Coordinates_t(current), initial)
+        data.SetAECoordinates(data.GetAECoordinates(current), initial)
+        data.SetTime(t, initial)
+        solver.InitializeSolverInitialConditions(mbs, self._simulation)
+        solver.it.currentTime = t
+        data.SetTime(t, current)
+
     def carry_tangent(self, changes: StateChanges) -> None:
         """Carry ``changes`` of the state at the start of the next revolution along it
         (``multibody.tangent``); ``take_tangent`` then returns them at its end."""
