@@ -5,6 +5,9 @@ reference march, and the cost of a revolution; prints, never asserts.
    hingeless, 27 rad/s, EI_flap 2e5 and EI_lag 3.5e6 N m^2, GJ 1.6e5 N m^2, EA 1e9 N, 13.9 kg/m,
    section inertias 0.14 (polar), 0.005 (flap), 0.135 (lag) kg m; 1 deg steps, no loads, 10
    revolutions, the whole process timed from a fresh interpreter (start-up included). Target 1.5 s.
+   Beside it, as a yardstick, the least Exudyn model of the same cantilever: the same elements,
+   hub and solver settings, with the beam's own distributed mass and no element dampers, sensors,
+   loads or user functions. Median of 3 runs each, taken in turn.
 2. The UH-60A blade under the counter-8534 airloads and damper force: s/rev over 7 revolutions
    at fixed controls and settling damping (median of 7). Target 0.25 s/rev.
 3. Each flight (8534, 9017), the march and Newton-Picard (revolutions, wall time) against a
@@ -49,13 +52,74 @@ for _ in range(10):
 print(f"{time.perf_counter() - start:.3f} {formulation.newton_iterations_per_step:.2f}")
 """
 
+# The same cantilever written directly in Exudyn, nothing but what the physics needs: what Exudyn's
+# element and solver cost on this machine, below which no model built on them can go.
+LEAST_EXUDYN_CANTILEVER = """
+import time
+import numpy as np
+import exudyn as exu
+import exudyn.itemInterface as eii
+omega, elements, r0, length = 27.0, 20, 0.38, 7.8
+sc = exu.SystemContainer()
+mbs = sc.AddSystem()
+ground = mbs.AddObject(eii.ObjectGround())
+hub = mbs.AddNode(eii.NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6, initialVelocities=[0.0] * 5 + [omega]))
+hub_body = mbs.AddObject(eii.ObjectRigidBody(nodeNumber=hub, mass=100.0, inertia=[20.0, 20.0, 40.0, 0.0, 0.0, 0.0]))
+mbs.AddObject(eii.ObjectJointGeneric(markerNumbers=[mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground)),
+                                                    mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=hub_body))],
+                                     constrainedAxes=[1, 1, 1, 1, 1, 0]))
+fixed = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=mbs.AddNode(eii.NodePointGround()), coordinate=0))
+spin = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=hub, coordinate=5))
+mbs.AddObject(eii.ObjectConnectorCoordinate(markerNumbers=[fixed, spin], offset=omega, velocityLevel=True))
+section = exu.BeamSection()
+ea = 1e9
+section.stiffnessMatrix = np.diag([ea, 5 / 12 * ea / 1.3, 5 / 12 * ea / 1.3, 1.6e5, 2e5, 3.5e6])
+section.massPerLength = 13.9
+section.inertia = np.diag([0.14, 0.005, 0.135])
+quaternion_rate = [0.0, 0.0, 0.0, 0.5 * omega]   # d/dt of the identity quaternion turning at omega about z
+nodes = [mbs.AddNode(eii.NodeRigidBodyEP(referenceCoordinates=[r, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+                                         initialVelocities=[0.0, omega * r, 0.0] + quaternion_rate))
+         for r in r0 + np.arange(elements + 1) * length / elements]
+for left, right in zip(nodes[:-1], nodes[1:]):
+    mbs.AddObject(eii.ObjectBeamGeometricallyExact(nodeNumbers=[left, right], length=length / elements, sectionData=section))
+mbs.AddObject(eii.ObjectJointGeneric(markerNumbers=[mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=hub_body, localPosition=[r0, 0.0, 0.0])),
+                                                    mbs.AddMarker(eii.MarkerNodeRigid(nodeNumber=nodes[0]))],
+                                     constrainedAxes=[1] * 6))
+mbs.Assemble()
+settings = exu.SimulationSettings()
+integration = settings.timeIntegration
+integration.numberOfSteps, integration.endTime = 3600, 10 * 2 * np.pi / omega
+integration.generalizedAlpha.spectralRadius = 0.8
+integration.newton.relativeTolerance = 1e-5
+integration.newton.modifiedNewtonJacUpdatePerStep = True
+integration.adaptiveStep = False
+integration.verboseMode = 0
+settings.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+settings.solution.file.write = False
+solver = exu.MainSolverImplicitSecondOrder()
+start = time.perf_counter()
+solver.SolveSystem(mbs, settings)
+print(f"{time.perf_counter() - start:.3f} {solver.it.newtonStepsCount / 3600:.2f}")
+"""
 
-def cantilever() -> None:
+
+def whole_process(script: str) -> tuple[float, float, str]:
+    """(whole process s, the script's own marching s, Newton iterations per step) of one fresh run."""
     start = time.perf_counter()
-    out = subprocess.run([sys.executable, "-c", CANTILEVER], capture_output=True, text=True, check=True).stdout.split()
-    whole = time.perf_counter() - start
-    print(f"cantilever, 10 revolutions: {whole:.2f} s whole process ({float(out[0]):.2f} s marching, "
-          f"{out[1]} Newton iterations per step)   target 1.5 s")
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True).stdout.split()
+    return time.perf_counter() - start, float(out[0]), out[1]
+
+
+def cantilever(runs: int = 3) -> None:
+    ours, least = [], []
+    for _ in range(runs):   # in turn, so that the machine's drifting speed moves both alike
+        ours.append(whole_process(CANTILEVER))
+        least.append(whole_process(LEAST_EXUDYN_CANTILEVER))
+    for label, rows in (("cantilever, 10 revolutions", ours), ("the least Exudyn model of it", least)):
+        whole, marching = np.median([r[0] for r in rows]), np.median([r[1] for r in rows])
+        print(f"{label}: {whole:.2f} s whole process, median of {runs} ({min(r[0] for r in rows):.2f}-"
+              f"{max(r[0] for r in rows):.2f}; {marching:.2f} s marching, {rows[0][2]} Newton iterations per step)"
+              "   target 1.5 s")
 
 
 def uh60a_seconds_per_revolution() -> None:
