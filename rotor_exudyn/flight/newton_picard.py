@@ -56,9 +56,9 @@ from rotor_exudyn.fem.formulation import RevolutionMap
 from rotor_exudyn.fem.mesh import DOFS_PER_NODE, INTERNAL_PER_ELEMENT, NODE_DOFS
 from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
 from rotor_exudyn.multibody.state import NodeStates, node_change, read_node_states, write_node_rotations, write_node_states
-from rotor_exudyn.multibody.tangent import DIFFERENCE_STEP, StateChanges, read_state
+from rotor_exudyn.multibody.tangent import CURRENT, DIFFERENCE_STEP, StateChanges, read_state
 
-CURRENT, START_OF_STEP = exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep
+START_OF_STEP = exu.ConfigurationType.StartOfStep
 
 # Multipliers above this are solved for; the rest decay in the march (measured on 8534: 0.85 or
 # 0.7 leave modes of 0.69-0.78 that converge far slower; 0.3 or all 24 directions do not do better).

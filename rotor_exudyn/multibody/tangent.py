@@ -17,12 +17,12 @@ for q, with v = v~ + gamma' (q - q~), a = beta' (q - q~), gamma' = gamma / (h be
 beta' = (1 - alpha_m) / (h^2 beta (1 - alpha_f)); then a_alg,n+1 = a_alg* + (1 - alpha_f) /
 (1 - alpha_m) a. All of it is linear but R, whose derivative along each change is differenced on
 Exudyn's own residual at the converged step: Exudyn's Newton Jacobian is not the exact derivative
-(it adds the mass matrix as it is, without its dependence on the coordinates; with a differenced
-Jacobian Exudyn needs 1.96 Newton iterations a step instead of 2.62) and is only used to solve,
-as Newton's method does. Each iteration brings the residual 1e4 times down (measured). One is not
-enough: its error grows in the stiff directions, and a change with large accelerations (a state
-restarted with consistent ones) left the tangent 5000 times off after a quarter revolution
-(measured); two hold it. Against differenced marches the tangent of a quarter revolution agrees to
+(it leaves out the Euler parameters' norm direction, which matters most for a blade turned 180 deg
+from +x; with a differenced Jacobian Exudyn needs 1.96 Newton iterations a step instead of 2.62,
+docs/periodic_solution.md) and is only used to solve, as Newton's method does. Each iteration
+brings the residual 1e4 times down (measured). One is not enough: its error grows in the stiff
+directions, and a change with large accelerations (a state restarted with consistent ones) left
+the tangent 3300 times off after a quarter revolution (measured); two hold it. Against differenced marches the tangent of a quarter revolution agrees to
 3e-5 in the coordinates and 6e-5 in the velocities, the marches' own nonlinearity
 (``tests/test_tangent.py``).
 
