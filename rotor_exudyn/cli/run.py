@@ -120,8 +120,8 @@ def _run(args) -> int:
 
 def periodic_method(choice: str, formulation: str, swashplate: SwashplateCoupling | None) -> str:
     """The periodic method of ``--periodic choice``. auto: Newton-Picard for a single multibody
-    blade (10 revolutions on the UH-60A flights, within 0.055 % of a 200-revolution reference in
-    peak to peak, against the march's 26-30 and 0.083 %), the march otherwise: the FEM formulations
+    blade (10 revolutions on the UH-60A flights, within 0.055 % in peak to peak of a reference march
+    at periodicity tolerance 1e-6, against the march's 26-30 and 0.083 %; measured), the march otherwise: the FEM formulations
     have no corrections, and on the swashplate Newton-Picard is slower than the march without
     plate mass (docs/periodic_solution.md)."""
     if choice != "auto":
