@@ -74,8 +74,8 @@ def identify(blade, corrector, k: int, size: float, newton_tolerance: float, kee
         blade.restart_with_consistent_accelerations(t0)
         start = read()
         run_revolution(blade, k)
-        starts.append(corrector._modal(node_change(start, base, omega), base.axes))
-        residuals.append(corrector._modal(node_change(read(), start, omega), start.axes))
+        starts.append(corrector.modal(node_change(start, base, omega), base.axes))
+        residuals.append(corrector.modal(node_change(read(), start, omega), start.axes))
     dz = np.array(starts[1:]).T - starts[0][:, None]
     dr = np.array(residuals[1:]).T - residuals[0][:, None]
     jacobian = dr @ np.linalg.inv(dz)                      # A - I

@@ -23,6 +23,7 @@ from rotor_exudyn.flight import (
     flight_airloads, solve_flight,
 )
 from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
+from rotor_exudyn.flight.rotor_newton_picard import START_SPECTRAL_RADIUS, RotorNewtonPicard
 from rotor_exudyn.flight.newton_picard import (LINEARISED_REVOLUTION, SPECTRAL_RADIUS, SWASHPLATE_SPECTRAL_RADIUS, NewtonPicard,
                                                follower_steps)
 from rotor_exudyn.inputs import CaseError, RotorCase, load_case
@@ -74,7 +75,7 @@ class FlightRun:
     swashplate: SwashplateCoupling | None = None   # the plate the pitch links ride on, if any
     servo_loads: ServoLoads | None = None          # its servo loads in the last revolution
     multipliers: np.ndarray | None = None          # Newton-Picard: its map's Floquet multipliers, largest first
-    multipliers_of: str | None = None              # whose map: "modal FEM" or "blade (linearised)"
+    multipliers_of: str | None = None              # whose map: "modal FEM", "blade (linearised)" or "rotor on the plate (linearised)"
 
 
 class FlightRunError(RuntimeError):
@@ -186,7 +187,8 @@ def _build(name: str, rotor_case: RotorCase, flight: FlightCase, settings: Fligh
     inputs = BladeInputs(control=control, damper_force_N=damper_force(flight), airloads=flight_airloads(flight))
     if multibody_solver is None:
         corrected = settings.periodic_method == "newton-picard"
-        radius = SPECTRAL_RADIUS if swashplate is None else SWASHPLATE_SPECTRAL_RADIUS
+        # On the plate Newton-Picard starts at its own radius and ends at the march's.
+        radius = SPECTRAL_RADIUS if swashplate is None else START_SPECTRAL_RADIUS
         multibody_solver = MultibodySolverSettings(spectral_radius=radius) if corrected else MultibodySolverSettings()
     return MultibodyFormulation(model, inputs, settings, multibody_solver)
 
@@ -220,10 +222,11 @@ def newton_picard(model: MultibodyFormulation, rotor_case: RotorCase, flight: Fl
     blades = model.model.blades
     passing = follower_steps(blades, settings.steps_per_rev)
     revolution_map = fem.revolution_map(target, blades[0].azimuth_offset_rad, passing_steps=passing)
-    # A single blade takes its own map from its third corrected revolution; on the plate the
-    # followers are set from the lead, which the lead's tangent does not know.
-    linearised = LINEARISED_REVOLUTION if len(blades) == 1 else None
-    return NewtonPicard(model, revolution_map, linearised_revolution=linearised)
+    # A single blade takes its own map from its third corrected revolution; the rotor on the plate
+    # the whole rotor's, lead, followers and plate, from its second.
+    if plate is not None:
+        return RotorNewtonPicard(model, revolution_map, final_spectral_radius=SWASHPLATE_SPECTRAL_RADIUS)
+    return NewtonPicard(model, revolution_map, linearised_revolution=LINEARISED_REVOLUTION)
 
 
 def check_consistent(rotor_case: RotorCase, flight: FlightCase) -> None:

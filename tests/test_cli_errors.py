@@ -300,15 +300,12 @@ def test_the_default_periodic_method_marches_a_blade_the_modal_fem_cannot_model_
     assert json.loads((tmp_path / "o" / "summary.json").read_text())["periodic_method"] == "march"
 
 
-@pytest.mark.parametrize("formulation, swashplate, method", [
-    ("multibody", False, "newton-picard"), ("multibody", True, "march"), ("fem", False, "march"), ("modal", False, "march"),
-])
-def test_the_default_periodic_method_corrects_only_a_single_multibody_blade(formulation, swashplate, method):
+@pytest.mark.parametrize("formulation, method", [("multibody", "newton-picard"), ("fem", "march"), ("modal", "march")])
+def test_the_default_periodic_method_corrects_only_the_multibody_rotor(formulation, method):
     from rotor_exudyn.cli.run import periodic_method
 
-    coupling = object() if swashplate else None
-    assert periodic_method("auto", formulation, coupling) == method
-    assert periodic_method("march", formulation, coupling) == "march"
+    assert periodic_method("auto", formulation) == method
+    assert periodic_method("march", formulation) == "march"
 
 
 def test_a_rotor_case_whose_pitch_links_differ_from_the_swashplate_files_is_an_input_error(tmp_path, capsys):

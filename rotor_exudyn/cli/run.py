@@ -64,10 +64,10 @@ def add_cli(commands) -> None:
     add_march_arguments(run)
     run.add_argument("--periodic", choices=("auto", *PERIODIC_METHODS), default="auto",
                      help="how the periodic state is found: march (settle, then march until periodic), newton-picard "
-                          "(corrections from the modal FEM's one-revolution map, a single blade's from its own, linearised, from the "
-                          "sixth revolution; the multibody formulation, with or without --swashplate; "
-                          "docs/periodic_solution.md) or auto: newton-picard for a single multibody blade the modal FEM can "
-                          "model, the march otherwise [auto]")
+                          "(corrections from the modal FEM's one-revolution map, then from the multibody rotor's own, "
+                          "linearised along one revolution: a single blade's sixth, the rotor on the swashplate's fifth; "
+                          "the multibody formulation; docs/periodic_solution.md) or auto: newton-picard for the multibody "
+                          "formulation where the modal FEM can model the blade, the march otherwise [auto]")
     plate = run.add_argument_group("swashplate", "the four-blade rotor on the swashplate-servo subsystem (multibody only)")
     plate.add_argument("--swashplate", action="store_true",
                        help="put every blade's pitch link on the swashplate, trimmed by the three servo extensions; adds "
@@ -86,7 +86,7 @@ def _run(args) -> int:
     coupling = _swashplate(args)
     if args.periodic == "newton-picard" and args.formulation != "multibody":
         raise UsageError(f"--periodic newton-picard corrects the multibody formulation, not --formulation {args.formulation}")
-    settings = replace(march_settings(args), periodic_method=periodic_method(args.periodic, args.formulation, coupling))
+    settings = replace(march_settings(args), periodic_method=periodic_method(args.periodic, args.formulation))
     try:
         try:
             run = run_flight(args.blade, args.case, args.formulation, settings,
@@ -118,15 +118,17 @@ def _run(args) -> int:
     return EXIT_OK if solution.converged else EXIT_NOT_CONVERGED
 
 
-def periodic_method(choice: str, formulation: str, swashplate: SwashplateCoupling | None) -> str:
-    """The periodic method of ``--periodic choice``. auto: Newton-Picard for a single multibody
-    blade (10 revolutions on the UH-60A flights, within 0.055 % in peak to peak of a reference march
-    at periodicity tolerance 1e-6, against the march's 26-30 and 0.083 %; measured), the march otherwise: the FEM formulations
-    have no corrections, and on the swashplate Newton-Picard is slower than the march without
-    plate mass (docs/periodic_solution.md)."""
+def periodic_method(choice: str, formulation: str) -> str:
+    """The periodic method of ``--periodic choice``. auto: Newton-Picard for the multibody
+    formulation, the march for the FEM formulations, which have no corrections. Measured
+    (docs/periodic_solution.md): a single UH-60A blade periodic after 10 revolutions against the
+    march's 26-30, within 0.055 % in peak to peak of a reference march at periodicity tolerance
+    1e-6 (the march 0.083 %); the four blades on the 75 kg plate after 11 (counter 9017) and 10
+    (8534) against the march's 35 and 33, in 26 against 39 s on counter 9017, and 11-14 at the
+    other plate masses (0, 50, 85 kg)."""
     if choice != "auto":
         return choice
-    return "newton-picard" if formulation == "multibody" and swashplate is None else "march"
+    return "newton-picard" if formulation == "multibody" else "march"
 
 
 def _swashplate(args) -> SwashplateCoupling | None:

@@ -178,8 +178,7 @@ class BladeCorrector:
         n2 = self.map.monodromy.shape[0]
         dq, dv = np.zeros((q0.size, n2)), np.zeros((q0.size, n2))
         for j in range(n2):
-            # The largest nodal DOF moves by WRITE_STEP (a rate: WRITE_STEP Omega).
-            size = WRITE_STEP / np.abs(self.map.basis[:, j % (n2 // 2)]).max() * (1.0 if j < n2 // 2 else self._omega)
+            size = self.write_step(j)
             change = np.zeros(n2)
             change[j] = size
             write_modal_change(self._mbs, self._hub, self._nodes, self._offset, self.map.basis, change, axes, self._omega)
@@ -188,6 +187,12 @@ class BladeCorrector:
             data.SetSystemState(saved[0], CURRENT)
             data.SetSystemState(saved[1], START_OF_STEP)
         return StateChanges.of_motion(dq, dv)
+
+    def write_step(self, j: int) -> float:
+        """The size of modal coordinate j written when differencing a write: its largest nodal DOF
+        moves by ``WRITE_STEP`` (a rate: ``WRITE_STEP`` Omega)."""
+        half = self.map.monodromy.shape[0] // 2
+        return WRITE_STEP / np.abs(self.map.basis[:, j % half]).max() * (1.0 if j < half else self._omega)
 
     def adopt_map(self, changes: StateChanges) -> None:
         """Solve with the blade's own one-revolution map from here on: ``changes``, carried from
@@ -202,7 +207,7 @@ class BladeCorrector:
             data.SetODE2Coordinates((q1 + e * changes.q[:, j]).tolist(), CURRENT)
             data.SetODE2Coordinates_t((v1 + e * changes.v[:, j]).tolist(), CURRENT)
             moved = read_node_states(self._mbs, self._hub, self._nodes, self._offset)
-            columns.append(self._modal(node_change(moved, end, self._omega), end.axes) / e)
+            columns.append(self.modal(node_change(moved, end, self._omega), end.axes) / e)
         data.SetODE2Coordinates(q1.tolist(), CURRENT)
         data.SetODE2Coordinates_t(v1.tolist(), CURRENT)
         self._use(np.array(columns).T)
@@ -215,7 +220,7 @@ class BladeCorrector:
         if self._start is None:
             raise RuntimeError("finish_revolution without begin_revolution")
         self._end = read_node_states(self._mbs, self._hub, self._nodes, self._offset)
-        residual = self._modal(node_change(self._end, self._start, self._omega), self._start.axes)
+        residual = self.modal(node_change(self._end, self._start, self._omega), self._start.axes)
         return residual, self.solve_slow(residual)
 
     def fixed_point_shift(self, control_angles_rad: np.ndarray) -> np.ndarray:
@@ -244,7 +249,9 @@ class BladeCorrector:
         """(I - A)^-1 change in the slow subspace."""
         return (self._right @ ((self._left @ change) / (1.0 - self._mu))).real
 
-    def _modal(self, change, axes) -> np.ndarray:
+    def modal(self, change, axes) -> np.ndarray:
+        """A blade's change of state (``NodeChange``, sections with ``axes``) as the FEM's modal
+        coordinates and rates (2n,)."""
         x = fem_dofs(self._dof_count, change.displacements_m, fem_rotations(change.rotations_rad, axes))
         x_dot = fem_dofs(self._dof_count, change.velocities_m_s, fem_rotations(change.angular_velocities_rad_s, axes))
         return np.concatenate([self._projection @ x, self._projection @ x_dot])
@@ -273,10 +280,14 @@ class BladeFollowers:
         self._at = dict(zip(follower_steps([lead, *followers], steps_per_rev), followers))
         self._recorded: dict[int, NodeStates] = {}
 
+    def step_starting(self, azimuth_deg: float) -> int:
+        """The step of the revolution that starts now, for the per-step hook's ``azimuth_deg``
+        (the hub's at the end of the step; the coordinates are still those of its start)."""
+        return (int(round(azimuth_deg / 360.0 * self._steps)) - 1) % self._steps
+
     def observe(self, azimuth_deg: float) -> None:
-        """The formulation's per-step hook: ``azimuth_deg`` is the hub's at the end of the step,
-        the coordinates are still those of its start."""
-        start = (int(round(azimuth_deg / 360.0 * self._steps)) - 1) % self._steps
+        """The formulation's per-step hook: records the lead's state where a follower is."""
+        start = self.step_starting(azimuth_deg)
         if start in self._at:
             lead = self._lead
             self._recorded[start] = read_node_states(self._mbs, self._hub, lead.beam.nodes, lead.azimuth_offset_rad)
@@ -285,6 +296,10 @@ class BladeFollowers:
     def steps(self) -> tuple[int, ...]:
         """The steps of a revolution at which the lead passes the followers' azimuths."""
         return tuple(self._at)
+
+    def blades_at_steps(self) -> tuple:
+        """(step, follower) pairs: the step at which the lead passes each follower's azimuth."""
+        return tuple(self._at.items())
 
     def write(self, corrections, basis: np.ndarray, omega_rad_s: float) -> None:
         """Set every follower to the lead's recorded state plus ``corrections[step]`` (modal, of the

@@ -150,10 +150,28 @@ class MultibodyFormulation:
         solver.it.currentTime = t
         data.SetTime(t, current)
 
+    def set_spectral_radius(self, spectral_radius: float) -> None:
+        """Go on with generalized-alpha at ``spectral_radius`` from the next step: the solver's
+        four parameters are set in place (``generalized_alpha``), the march goes on from its
+        present state and algorithmic accelerations, as after a correction."""
+        solver = self._solver
+        solver.alphaM, solver.alphaF, solver.newmarkBeta, solver.newmarkGamma = generalized_alpha(spectral_radius)
+        solver.spectralRadius = spectral_radius
+        self._simulation.timeIntegration.generalizedAlpha.spectralRadius = spectral_radius
+
+    @property
+    def spectral_radius(self) -> float:
+        return float(self._simulation.timeIntegration.generalizedAlpha.spectralRadius)
+
     def carry_tangent(self, changes: StateChanges) -> None:
         """Carry ``changes`` of the state at the start of the next revolution along it
         (``multibody.tangent``); ``take_tangent`` then returns them at its end."""
         self._tangent = changes
+
+    @property
+    def current_tangent(self) -> StateChanges | None:
+        """The changes carried so far in this revolution (at the start of the step now running)."""
+        return self._tangent
 
     def take_tangent(self) -> StateChanges:
         """The changes carried along the last revolution, at its end."""
@@ -210,6 +228,17 @@ def _set_damping(model: RotorModel, settling_ratio: float | None) -> None:
     for blade in model.blades:
         for damper, unit in zip(blade.element_dampers, blade.element_damping_unit):
             mbs.SetObjectParameter(damper, "damping", beta * unit)
+
+
+def generalized_alpha(spectral_radius: float) -> tuple[float, float, float, float]:
+    """(alpha_m, alpha_f, beta, gamma) of Exudyn's generalized-alpha at spectral radius rho
+    (Chung and Hulbert's choice in Arnold and Bruls' form, as Exudyn sets them from
+    ``generalizedAlpha.spectralRadius``: at 0.6 and 0.8 the same four numbers, measured)."""
+    rho = spectral_radius
+    if not 0.0 <= rho <= 1.0:
+        raise ValueError(f"the spectral radius must lie in [0, 1], got {rho!r}")
+    alpha_m, alpha_f = (2.0 * rho - 1.0) / (rho + 1.0), rho / (rho + 1.0)
+    return alpha_m, alpha_f, 0.25 * (1.0 - alpha_m + alpha_f) ** 2, 0.5 - alpha_m + alpha_f
 
 
 def _simulation_settings(settings: FlightSettings, solver: MultibodySolverSettings, period: float, h: float) -> exu.SimulationSettings:

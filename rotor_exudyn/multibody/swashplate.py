@@ -118,3 +118,32 @@ def update_swashplate(mbs, handles: SwashplateHandles, t: float, omega_rad_s: fl
         mbs.SetObjectParameter(constraint, "scalingMarker0", row)
     mbs.SetObjectParameter(handles.plate, "forceVector", handles.servo_force_vector(extensions_m))
 
+
+
+def read_plate_state(mbs, handles: SwashplateHandles) -> tuple[np.ndarray, np.ndarray]:
+    """(q, q') of the plate now: (z [m], alpha_x, alpha_y [rad]) and their rates."""
+    return (np.array(mbs.GetNodeOutput(handles.node, exu.OutputVariableType.Coordinates)),
+            np.array(mbs.GetNodeOutput(handles.node, exu.OutputVariableType.Coordinates_t)))
+
+
+def write_plate_state(mbs, handles: SwashplateHandles, base_nodes, q: np.ndarray, q_t: np.ndarray, t: float,
+                      omega_rad_s: float) -> None:
+    """Set the plate to (q, q') at time t, and the link bases it carries with it: each base's
+    height is g . q and its rate g . q' + (dg/dt) . q, the height constraint and its derivative (g
+    turns with the rotor), so the constraint holds after the write as before it. Current and
+    start-of-step configurations alike."""
+    data = mbs.systemData
+    x = np.array(data.GetODE2Coordinates(exu.ConfigurationType.Current))
+    x_t = np.array(data.GetODE2Coordinates_t(exu.ConfigurationType.Current))
+    i = mbs.GetNodeODE2Index(handles.node)
+    x[i:i + 3], x_t[i:i + 3] = q, q_t
+    p = handles.coupling.params
+    azimuths = omega_rad_s * t + np.asarray(handles.blade_azimuths_rad) + p.pitch_link_phase_rad
+    rows = disk_rows(azimuths, p.pitch_link_radius_m)
+    turning = omega_rad_s * p.pitch_link_radius_m * np.column_stack([np.zeros_like(azimuths), np.sin(azimuths), np.cos(azimuths)])
+    for base, row, row_t in zip(base_nodes, rows, turning):
+        j = mbs.GetNodeODE2Index(base) + _Z
+        x[j], x_t[j] = row @ q, row @ q_t + row_t @ q
+    for configuration in (exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep):
+        data.SetODE2Coordinates(x.tolist(), configuration)
+        data.SetODE2Coordinates_t(x_t.tolist(), configuration)

@@ -1,0 +1,94 @@
+"""Newton-Picard for the rotor on the swashplate (``rotor_exudyn.flight.rotor_newton_picard``):
+the correction's algebra, the plate's state written with the link bases it carries, and the
+generalized-alpha parameters set in place."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import exudyn as exu
+import exudyn.itemInterface as eii
+
+from rotor_exudyn import swashplate as sp
+from rotor_exudyn.airloads import load_flight_case
+from rotor_exudyn.flight.rotor_newton_picard import written_fixed_point
+from rotor_exudyn.inputs import load_case
+from rotor_exudyn.multibody.formulation import generalized_alpha
+from rotor_exudyn.multibody.rotor import MultibodyOptions, build_rotor
+from rotor_exudyn.multibody.swashplate import SwashplateCoupling, read_plate_state, write_plate_state
+
+DATA = sp.DEFAULT_PARAMETERS.parent
+
+
+def test_the_written_correction_makes_a_linear_rotor_periodic_in_one_revolution():
+    """A linear model of the corrected march: state s, a revolution s -> F s + f, a write adds
+    W y, a read is C s. With A = C F W and R = C W, the correction written at the end of one
+    revolution makes the next revolution's change vanish (to round-off), where the single blade's
+    R = I form leaves it at the size R - I gives (here 0.3 from the identity, as measured for the
+    multibody blade's write and read)."""
+    rng = np.random.default_rng(3)
+    n = 30
+    F = 0.9 * np.linalg.qr(rng.standard_normal((n, n)))[0] @ np.diag(rng.uniform(0.2, 1.0, n))
+    W = np.eye(n) + 0.3 * rng.standard_normal((n, n)) / np.sqrt(n)
+    C = np.eye(n) + 0.1 * rng.standard_normal((n, n)) / np.sqrt(n)
+    f, s0 = rng.standard_normal(n), rng.standard_normal(n)
+    A, R = C @ F @ W, C @ W
+
+    def next_change(round_trip):
+        end = F @ s0 + f
+        revolution, fixed_point = written_fixed_point(A, round_trip, C @ end - C @ s0)
+        corrected = end + W @ (fixed_point - revolution)
+        return np.linalg.norm(C @ (F @ corrected + f) - C @ corrected) / np.linalg.norm(C @ end - C @ s0)
+
+    assert next_change(R) < 1e-12
+    assert next_change(np.eye(n)) > 0.05          # the round trip ignored: not a fixed point
+
+
+@pytest.mark.parametrize("rho", [0.0, 0.3, 0.6, 0.8, 1.0])
+def test_generalized_alpha_parameters_are_exudyns_own(rho):
+    """The four parameters set in place when the rotor on the plate changes its spectral radius
+    are those Exudyn derives from ``generalizedAlpha.spectralRadius`` (to round-off)."""
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    node = mbs.AddNode(eii.NodePoint())
+    mbs.AddObject(eii.MassPoint(nodeNumber=node, mass=1.0))
+    mbs.Assemble()
+    settings = exu.SimulationSettings()
+    settings.timeIntegration.generalizedAlpha.spectralRadius = rho
+    settings.timeIntegration.verboseMode = 0
+    settings.solution.file.write = False
+    solver = exu.MainSolverImplicitSecondOrder()
+    solver.InitializeSolver(mbs, settings)
+    np.testing.assert_allclose(generalized_alpha(rho), [solver.alphaM, solver.alphaF, solver.newmarkBeta, solver.newmarkGamma],
+                               rtol=0, atol=1e-14)
+    with pytest.raises(ValueError):
+        generalized_alpha(1.2)
+
+
+def test_the_plate_written_carries_the_link_bases_with_it():
+    """A plate state written into the four-blade rotor at azimuth 37 deg: every pitch-link base is
+    at the height g . q of its foot, and moves at the rate of g(t) . q(t) (the row turns with the
+    rotor), differenced over 1e-6 s to 1e-9 of the rate: the constraints hold after the write."""
+    case, flight = load_case(DATA / "blade.toml"), load_flight_case(DATA / "c9017" / "case.toml")
+    params = sp.load_parameters()
+    model = build_rotor(case, MultibodyOptions(damping=flight.spec.damping), blades=4,
+                        swashplate=SwashplateCoupling(params, 75.0))
+    model.mbs.Assemble()
+    plate, omega = model.swashplate, case.rotor.omega_rad_s
+    t = np.radians(37.0) / omega
+    q, q_t = np.array([3e-3, -0.02, 0.015]), np.array([0.05, 0.4, -0.3])
+    write_plate_state(model.mbs, plate, [b.base_node for b in model.blades], q, q_t, t, omega)
+    read_q, read_q_t = read_plate_state(model.mbs, plate)
+    np.testing.assert_array_equal(read_q, q)
+    np.testing.assert_array_equal(read_q_t, q_t)
+    data = model.mbs.systemData
+    x, x_t = (np.array(get(exu.ConfigurationType.Current)) for get in (data.GetODE2Coordinates, data.GetODE2Coordinates_t))
+
+    def foot_height(time):
+        a = omega * time + np.asarray(plate.blade_azimuths_rad) + params.pitch_link_phase_rad
+        return sp.disk_rows(a, params.pitch_link_radius_m) @ (q + (time - t) * q_t)
+
+    bases = [model.mbs.GetNodeODE2Index(b.base_node) + 2 for b in model.blades]
+    np.testing.assert_allclose(x[bases], foot_height(t), rtol=0, atol=1e-15)
+    dt = 1e-6
+    rate = (foot_height(t + dt) - foot_height(t - dt)) / (2 * dt)
+    np.testing.assert_allclose(x_t[bases], rate, rtol=1e-9)
