@@ -22,9 +22,9 @@ DATA = sp.DEFAULT_PARAMETERS.parent
 def test_the_written_correction_makes_a_linear_rotor_periodic_in_one_revolution():
     """A linear model of the corrected march: state s, a revolution s -> F s + f, a write adds
     W y, a read is C s. With A = C F W and R = C W, the correction written at the end of one
-    revolution makes the next revolution's change vanish (to round-off), where the single blade's
-    R = I form leaves it at the size R - I gives (here 0.3 from the identity, as measured for the
-    multibody blade's write and read)."""
+    revolution makes the next revolution's change vanish (to round-off, 3e-16 of the last), where
+    the single blade's R = I form leaves 23 % of it (R here 0.31 rms from the identity, the
+    multibody blade's write and read 0.27, measured)."""
     rng = np.random.default_rng(3)
     n = 30
     F = 0.9 * np.linalg.qr(rng.standard_normal((n, n)))[0] @ np.diag(rng.uniform(0.2, 1.0, n))
@@ -40,7 +40,7 @@ def test_the_written_correction_makes_a_linear_rotor_periodic_in_one_revolution(
         return np.linalg.norm(C @ (F @ corrected + f) - C @ corrected) / np.linalg.norm(C @ end - C @ s0)
 
     assert next_change(R) < 1e-12
-    assert next_change(np.eye(n)) > 0.05          # the round trip ignored: not a fixed point
+    assert next_change(np.eye(n)) > 0.15          # the round trip ignored: not a fixed point
 
 
 @pytest.mark.parametrize("rho", [0.0, 0.3, 0.6, 0.8, 1.0])
