@@ -201,7 +201,8 @@ def newton_picard(model: MultibodyFormulation, rotor_case: RotorCase, flight: Fl
                   target: TrimTarget) -> NewtonPicard:
     """The Newton-Picard corrector of a multibody rotor, with the modal FEM's one-revolution map
     of the same blade and flight from blade 1's azimuth (the other blades follow blade 1); a single
-    blade replaces it by its own, linearised along its third corrected revolution.
+    blade replaces it by its own, linearised along its third corrected revolution, the rotor on the
+    swashplate by the whole rotor's, plate included, along its second (``RotorNewtonPicard``).
 
     On the swashplate the FEM's root spring is the control system as the blades see it pitching
     together: the pitch link in series with the plate and servos (``collective_stiffness_share``,

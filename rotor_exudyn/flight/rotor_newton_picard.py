@@ -21,7 +21,8 @@ write and the read, no time passing) is 0.27 (rms) from the identity in the lead
 (measured). Ignored, it costs: the lag multiplier of A alone is 0.99-1.00, of A R^-1 0.92, which
 is the blade's own as differenced from marches (0.919, docs/periodic_solution.md). With r the
 change read over the revolution and b the read change the control step makes at its end (the
-FEM's control map), the correction to write at the revolution's end is
+FEM's control map for the lead; none for the plate, whose own transient falls by 0.15-0.25 a
+revolution once the blades are periodic, measured), the correction to write at the revolution's end is
 
     y = (R - A)^-1 (A R^-1 r + b),
 
