@@ -236,9 +236,9 @@ def test_newton_picard_on_the_plate_converges_with_identical_blades_to_the_march
     assert run.multipliers_of == "rotor on the plate (linearised)"
     harmonics, four, other = _servo_harmonics(run)
     # Measured 9.6e-4 (the march 1.5e-3): the followers are set to blade 1's states every
-    # revolution, and what is left of the blades' differences is within the stopping test's 2e-3
-    # of the servo loads' largest oscillatory harmonic.
-    assert other < 2e-3 * four
+    # revolution, so the blades differ by less than half the servo loads' change the stopping test
+    # allows in a revolution (2e-3 of their largest oscillatory harmonic).
+    assert other < 1e-3 * four
     ours, theirs = run.solution.loads[0], march.solution.loads[0]
     difference = periodic_change([complex_harmonics(r, 10) for r in theirs.monitored()],
                                  [complex_harmonics(r, 10) for r in ours.monitored()], theirs.signal_groups())
