@@ -97,8 +97,8 @@ def step_tangent(solver, mbs, simulation, step_s: float, start, changes: StateCh
 
     base = residual(0.0, 0.0, 0.0, 0.0)
     solver.ComputeNewtonJacobian(mbs, simulation)
-    # Sparse: the rotor's 772 x 772 Jacobian has 13670 non-zeros; its sparse LU and solves took 0.24 s
-    # over a revolution against the dense ones' 3.2 s (measured; the solutions agree to 2e-15).
+    # Sparse: the rotor's 772 x 772 Jacobian has 13670 non-zeros; its sparse LU took 0.24 s over a
+    # revolution against the dense one's 2.3 s (measured; the solutions agree to 2e-15).
     lu = scipy.sparse.linalg.splu(scipy.sparse.csc_matrix(np.asarray(solver.GetSystemJacobian())))
     # Newton's iteration on the linearised step, from the predictor (q = q~, no acceleration or
     # reaction change yet).
