@@ -54,8 +54,14 @@ def test_the_report_of_unconverged_runs_exits_4_and_writes_the_page(report):
 
 
 def test_the_page_in_a_browser_loads_every_image_logs_no_error_and_flags_the_unconverged_runs(report, browser, tmp_path):
+    from selenium.webdriver.support.ui import WebDriverWait
+
     out, _ = report
     browser.get((out / "index.html").resolve().as_uri())
+    # Every image settled, loaded or failed, before it is judged: once in a full test run on the
+    # 2-core VM all but the first few were reported not loaded right after the page had loaded, and
+    # a rerun loaded them all. A failed image is complete with no width, and fails below.
+    WebDriverWait(browser, 30).until(lambda b: b.execute_script("return Array.from(document.images).every(i => i.complete);"))
     images = browser.execute_script(
         "return Array.from(document.images).map(i => [i.getAttribute('src'), i.complete, i.naturalWidth]);")
     assert len(images) >= 30
