@@ -233,7 +233,7 @@ def _set_damping(model: RotorModel, settling_ratio: float | None) -> None:
 def generalized_alpha(spectral_radius: float) -> tuple[float, float, float, float]:
     """(alpha_m, alpha_f, beta, gamma) of Exudyn's generalized-alpha at spectral radius rho
     (Chung and Hulbert's choice in Arnold and Bruls' form, as Exudyn sets them from
-    ``generalizedAlpha.spectralRadius``: at 0.6 and 0.8 the same four numbers, measured)."""
+    ``generalizedAlpha.spectralRadius``: the same four numbers at 0, 0.3, 0.6, 0.8 and 1, tested)."""
     rho = spectral_radius
     if not 0.0 <= rho <= 1.0:
         raise ValueError(f"the spectral radius must lie in [0, 1], got {rho!r}")
