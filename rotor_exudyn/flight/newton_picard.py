@@ -48,7 +48,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import exudyn as exu
 import numpy as np
 
 from rotor_exudyn.analysis.blade_loads import BladeLoads
@@ -56,9 +55,8 @@ from rotor_exudyn.fem.formulation import RevolutionMap
 from rotor_exudyn.fem.mesh import DOFS_PER_NODE, INTERNAL_PER_ELEMENT, NODE_DOFS
 from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
 from rotor_exudyn.multibody.state import NodeStates, node_change, read_node_states, write_node_rotations, write_node_states
-from rotor_exudyn.multibody.tangent import CURRENT, DIFFERENCE_STEP, StateChanges, read_state
+from rotor_exudyn.multibody.tangent import StateChanges, differenced_on_write, read_along, read_state
 
-START_OF_STEP = exu.ConfigurationType.StartOfStep
 
 # Multipliers above this are solved for; the rest decay in the march (measured on 8534: 0.85 or
 # 0.7 leave modes of 0.69-0.78 that converge far slower; 0.3 or all 24 directions do not do better).
@@ -172,21 +170,18 @@ class BladeCorrector:
         rotations; the state is restored). The accelerations are left as they are, as a
         correction leaves them."""
         data = self._mbs.systemData
-        saved = data.GetSystemState(CURRENT), data.GetSystemState(START_OF_STEP)
-        q0, v0, _ = read_state(data)
         axes = read_node_states(self._mbs, self._hub, self._nodes, self._offset).axes
         n2 = self.map.monodromy.shape[0]
-        dq, dv = np.zeros((q0.size, n2)), np.zeros((q0.size, n2))
-        for j in range(n2):
-            size = self.write_step(j)
+
+        def write(j, size):
             change = np.zeros(n2)
             change[j] = size
             write_modal_change(self._mbs, self._hub, self._nodes, self._offset, self.map.basis, change, axes, self._omega)
-            q, v, _ = read_state(data)
-            dq[:, j], dv[:, j] = (q - q0) / size, (v - v0) / size
-            data.SetSystemState(saved[0], CURRENT)
-            data.SetSystemState(saved[1], START_OF_STEP)
-        return StateChanges.of_motion(dq, dv)
+
+        changes = differenced_on_write(data, write, [self.write_step(j) for j in range(n2)],
+                                       lambda: np.concatenate(read_state(data)[:2]))
+        half = changes.shape[0] // 2
+        return StateChanges.of_motion(changes[:half], changes[half:])
 
     def write_step(self, j: int) -> float:
         """The size of modal coordinate j written when differencing a write: its largest nodal DOF
@@ -198,19 +193,11 @@ class BladeCorrector:
         """Solve with the blade's own one-revolution map from here on: ``changes``, carried from
         ``written_changes`` at the revolution's start to its end, read and projected as a
         revolution's change is (differenced; the state is restored)."""
-        data = self._mbs.systemData
-        q1, v1, _ = read_state(data)
         end = read_node_states(self._mbs, self._hub, self._nodes, self._offset)
-        columns = []
-        for j in range(changes.q.shape[1]):
-            e = DIFFERENCE_STEP / np.abs(changes.q[:, j]).max()
-            data.SetODE2Coordinates((q1 + e * changes.q[:, j]).tolist(), CURRENT)
-            data.SetODE2Coordinates_t((v1 + e * changes.v[:, j]).tolist(), CURRENT)
-            moved = read_node_states(self._mbs, self._hub, self._nodes, self._offset)
-            columns.append(self.modal(node_change(moved, end, self._omega), end.axes) / e)
-        data.SetODE2Coordinates(q1.tolist(), CURRENT)
-        data.SetODE2Coordinates_t(v1.tolist(), CURRENT)
-        self._use(np.array(columns).T)
+        columns = read_along(self._mbs.systemData, changes,
+                             lambda: self.modal(node_change(read_node_states(self._mbs, self._hub, self._nodes, self._offset),
+                                                            end, self._omega), end.axes))
+        self._use(columns)
 
     def begin_revolution(self) -> None:
         self._start = read_node_states(self._mbs, self._hub, self._nodes, self._offset)

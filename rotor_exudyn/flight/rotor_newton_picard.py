@@ -39,7 +39,6 @@ is corrected with the modal FEM's map.
 """
 from __future__ import annotations
 
-import exudyn as exu
 import numpy as np
 
 from rotor_exudyn.analysis.blade_loads import BladeLoads
@@ -48,9 +47,8 @@ from rotor_exudyn.flight.newton_picard import NewtonPicard, NewtonPicardStep, wr
 from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
 from rotor_exudyn.multibody.state import node_change, read_node_states
 from rotor_exudyn.multibody.swashplate import read_plate_state, write_plate_state
-from rotor_exudyn.multibody.tangent import CURRENT, DIFFERENCE_STEP, StateChanges, read_state
+from rotor_exudyn.multibody.tangent import CURRENT, StateChanges, differenced_on_write, read_along, read_state
 
-START_OF_STEP = exu.ConfigurationType.StartOfStep
 # The corrected revolution that carries the rotor's tangent. Measured on counters 9017 / 8534 at
 # 75 kg: along the first, 12 / 11 revolutions to periodic; along the second, 11 / 10. Linearised
 # again three revolutions later, the map's multipliers agree to 3 digits.
@@ -168,21 +166,14 @@ class RotorNewtonPicard(NewtonPicard):
             return self.lead.write_step(j)
         return PLATE_WRITE_STEP * (1.0 if j - self._n < 3 else self._omega)
 
-    def _differenced(self, measure):
-        """``measure()`` per unit unknown written, differenced on the write (the state restored)."""
-        data = self._model.mbs.systemData
-        saved = data.GetSystemState(CURRENT), data.GetSystemState(START_OF_STEP)
-        base = measure()
-        columns = []
-        for j in range(self.unknowns):
-            size = self._step(j)
+    def _differenced(self, measure) -> np.ndarray:
+        """``measure()`` per unit unknown written (``tangent.differenced_on_write``)."""
+        def write(j, size):
             u = np.zeros(self.unknowns)
             u[j] = size
             self._write_unknowns(u)
-            columns.append((measure() - base) / size)
-            data.SetSystemState(saved[0], CURRENT)
-            data.SetSystemState(saved[1], START_OF_STEP)
-        return np.array(columns).T
+
+        return differenced_on_write(self._model.mbs.systemData, write, [self._step(j) for j in range(self.unknowns)], measure)
 
     def _written_changes(self) -> StateChanges:
         """Exudyn's coordinate and velocity changes per unit unknown (accelerations unchanged)."""
@@ -199,20 +190,10 @@ class RotorNewtonPicard(NewtonPicard):
 
     def _read_tangent(self, changes: StateChanges, rows: slice) -> np.ndarray:
         """The read (lead's modal change, plate) per tangent column, at the present state."""
-        model, data = self._model, self._model.mbs.systemData
-        q, v, _ = read_state(data)
+        model = self._model
         lead = model.blades[0]
         base = read_node_states(model.mbs, model.hub_node, lead.beam.nodes, lead.azimuth_offset_rad)
-        reference = self._read(base)
-        columns = []
-        for j in range(changes.q.shape[1]):
-            e = DIFFERENCE_STEP / np.abs(changes.q[:, j]).max()
-            data.SetODE2Coordinates((q + e * changes.q[:, j]).tolist(), CURRENT)
-            data.SetODE2Coordinates_t((v + e * changes.v[:, j]).tolist(), CURRENT)
-            columns.append(((self._read(base) - reference) / e)[rows])
-        data.SetODE2Coordinates(q.tolist(), CURRENT)
-        data.SetODE2Coordinates_t(v.tolist(), CURRENT)
-        return np.array(columns).T
+        return read_along(model.mbs.systemData, changes, lambda: self._read(base)[rows])
 
     def _read_passing(self, azimuth_deg: float) -> None:
         """At the steps where the lead passes a follower's azimuth: the lead's modal changes per

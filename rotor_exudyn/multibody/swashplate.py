@@ -139,11 +139,11 @@ def write_plate_state(mbs, handles: SwashplateHandles, base_nodes, q: np.ndarray
     x[i:i + 3], x_t[i:i + 3] = q, q_t
     p = handles.coupling.params
     azimuths = omega_rad_s * t + np.asarray(handles.blade_azimuths_rad) + p.pitch_link_phase_rad
-    rows = disk_rows(azimuths, p.pitch_link_radius_m)
+    # dg/dt of g(a, rho) = (1, -rho cos a, rho sin a), a turning at Omega
     turning = omega_rad_s * p.pitch_link_radius_m * np.column_stack([np.zeros_like(azimuths), np.sin(azimuths), np.cos(azimuths)])
-    for base, row, row_t in zip(base_nodes, rows, turning):
+    for base, row, row_t in zip(base_nodes, handles.link_rows(t, omega_rad_s), turning):
         j = mbs.GetNodeODE2Index(base) + _Z
-        x[j], x_t[j] = row @ q, row @ q_t + row_t @ q
+        x[j], x_t[j] = row[0] @ q, row[0] @ q_t + row_t @ q
     for configuration in (exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep):
         data.SetODE2Coordinates(x.tolist(), configuration)
         data.SetODE2Coordinates_t(x_t.tolist(), configuration)

@@ -39,6 +39,7 @@ import scipy.sparse
 import scipy.sparse.linalg
 
 CURRENT = exu.ConfigurationType.Current
+START_OF_STEP = exu.ConfigurationType.StartOfStep
 # The differencing step along a change, of its largest coordinate change [m or rad]: far above
 # round-off of coordinates of a few metres (1e-15), far below where R turns nonlinear.
 DIFFERENCE_STEP = 1e-7
@@ -67,6 +68,39 @@ def read_state(data) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(q, v, a): Exudyn's current ODE2 coordinates, velocities and accelerations."""
     return tuple(np.array(get(CURRENT)) for get in
                  (data.GetODE2Coordinates, data.GetODE2Coordinates_t, data.GetODE2Coordinates_tt))
+
+
+def differenced_on_write(data, write, sizes, measure) -> np.ndarray:
+    """Columns (measure after ``write(j, sizes[j])`` less measure before) / sizes[j]: how
+    ``measure()`` changes per unit of the j-th change that ``write`` makes (differenced, as the
+    writes are nonlinear in the rotations). The current and start-of-step states are restored after
+    each write."""
+    saved = data.GetSystemState(CURRENT), data.GetSystemState(START_OF_STEP)
+    base = measure()
+    columns = []
+    for j, size in enumerate(sizes):
+        write(j, size)
+        columns.append((measure() - base) / size)
+        data.SetSystemState(saved[0], CURRENT)
+        data.SetSystemState(saved[1], START_OF_STEP)
+    return np.array(columns).T
+
+
+def read_along(data, changes: StateChanges, measure) -> np.ndarray:
+    """Columns d measure / d(change j) at the present state, differenced along each column of
+    ``changes`` (coordinates and velocities) with ``DIFFERENCE_STEP`` on its largest coordinate;
+    the current coordinates and velocities are restored."""
+    q, v, _ = read_state(data)
+    base = measure()
+    columns = []
+    for j in range(changes.q.shape[1]):
+        e = DIFFERENCE_STEP / np.abs(changes.q[:, j]).max()
+        data.SetODE2Coordinates((q + e * changes.q[:, j]).tolist(), CURRENT)
+        data.SetODE2Coordinates_t((v + e * changes.v[:, j]).tolist(), CURRENT)
+        columns.append((measure() - base) / e)
+    data.SetODE2Coordinates(q.tolist(), CURRENT)
+    data.SetODE2Coordinates_t(v.tolist(), CURRENT)
+    return np.array(columns).T
 
 
 def step_tangent(solver, mbs, simulation, step_s: float, start, changes: StateChanges, span_dampings=(),
