@@ -141,6 +141,9 @@ def run_flight(rotor_case: RotorCase | str | Path, flight: FlightCase | str | Pa
         partial = None if error.partial is None else finished(error.partial)
         kind = FlightRunInterrupted if isinstance(error, FlightInterrupted) else FlightRunError
         raise kind(str(error), partial) from error
+    finally:
+        if isinstance(model, MultibodyFormulation):
+            model.close()
     return finished(solution)
 
 
@@ -325,6 +328,8 @@ def summary(run: FlightRun, failure: str | None = None) -> dict:
         "thrust_check": {"airload_thrust_N": run.thrust.thrust_N, "weight_N": run.thrust.weight_N,
                          "ratio": run.thrust.ratio, "margin": run.thrust.margin, "enforced": run.thrust.enforced},
     }
+    if solution.formulation == "multibody":
+        data["threads"] = run.settings.threads
     data["blades"] = len(solution.loads)
     if len(solution.loads) > 1:
         data["per_blade"] = [_blade_summary(k, blade) for k, blade in enumerate(solution.loads, start=1)]

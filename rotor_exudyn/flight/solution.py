@@ -1,6 +1,7 @@
 """Settings and results of a flight solution, the same for every structural formulation."""
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -37,6 +38,12 @@ class FlightSettings:
         "newton-picard" (settle, then correct the state towards the periodic one after every
         revolution, ``flight.newton_picard``; the multibody rotor, on prescribed controls or on
         the swashplate)
+    threads : threads Exudyn may use for its loops over the bodies, connectors and loads (its LU
+        factorisation stays serial). With 1 a run repeats bit for bit; with more, Exudyn's sums
+        change order from run to run and the answer by round-off (5e-14 of the coordinates, 1e-10
+        of the section moments over a revolution, 5e-9 of the servo peak to peak after
+        Newton-Picard, whose differenced maps carry it). Measured on a 2-core VM with 2 threads: the four blades on the
+        plate 13 % faster, a single blade no faster (docs/swashplate_rotor.md)
     """
 
     steps_per_rev: int = 360
@@ -54,10 +61,13 @@ class FlightSettings:
     stations_r_over_R: tuple[float, ...] = DEFAULT_STATIONS_R_OVER_R
     progress: bool = True
     periodic_method: str = "march"
+    threads: int = 1
 
     def __post_init__(self):
         if self.periodic_method not in PERIODIC_METHODS:
             raise ValueError(f"unknown periodic method {self.periodic_method!r}: one of {', '.join(PERIODIC_METHODS)}")
+        if isinstance(self.threads, bool) or not (isinstance(self.threads, numbers.Integral) and self.threads >= 1):
+            raise ValueError(f"threads must be an integer >= 1, got {self.threads!r}")
 
 
 @dataclass(frozen=True)

@@ -133,6 +133,14 @@ class MultibodyFormulation:
             self.last_servo_loads = self._reader.servo_loads(mbs, k * self.period_s, self.step_s, controls)
         return self._reader.revolution(mbs, k * self.period_s, self.step_s)
 
+    def close(self) -> None:
+        """Finish with Exudyn's solver. With threads its task manager, which is global, would still
+        run when the next model starts (Exudyn then warns and stops it). The formulation cannot
+        march after this."""
+        if self._initialised:
+            self._solver.FinalizeSolver(self.model.mbs, self._simulation)
+            self._initialised = False
+
     def restart_with_consistent_accelerations(self, t: float | None = None) -> None:
         """Restart the integrator from the present state with accelerations consistent with it: the
         state becomes the system's initial state and the solver recomputes its initial accelerations
@@ -158,6 +166,11 @@ class MultibodyFormulation:
         solver.alphaM, solver.alphaF, solver.newmarkBeta, solver.newmarkGamma = generalized_alpha(spectral_radius)
         solver.spectralRadius = spectral_radius
         self._simulation.timeIntegration.generalizedAlpha.spectralRadius = spectral_radius
+
+    @property
+    def threads_used(self) -> int:
+        """The threads Exudyn's solver ran with (``FlightSettings.threads``, once it has run)."""
+        return int(self._solver.output.numberOfThreadsUsed)
 
     @property
     def spectral_radius(self) -> float:
@@ -257,6 +270,7 @@ def _simulation_settings(settings: FlightSettings, solver: MultibodySolverSettin
     integration.newton.modifiedNewtonJacUpdatePerStep = True
     integration.adaptiveStep = False
     simulation.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    simulation.parallel.numberOfThreads = int(settings.threads)
     simulation.solution.file.write = False
     simulation.solution.sensors.writePeriod = 0.5 * h
     simulation.show.computationTime = False
