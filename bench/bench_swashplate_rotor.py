@@ -8,7 +8,8 @@ median of 5 timed revolutions after 2 untimed ones, for
    (``run --threads``). Target 0.6 s/rev.
 
 With ``--periodic`` also the flight to periodic on the 75 kg plate with each periodic method
-(``rotor-exudyn run ... --swashplate --periodic``): revolutions, wall time, and the largest servo
+(``rotor-exudyn run ... --swashplate --periodic``), Newton-Picard also with 2 threads and with its
+linearised revolution on 2 processes (``--threads``, ``--processes``): revolutions, wall time, and the largest servo
 harmonic that is not a multiple of 4/rev over the largest that is (identical blades: 0). Target 10
 revolutions. About 2 minutes more.
 
@@ -54,14 +55,15 @@ def seconds_per_revolution(blades: int, swashplate: bool, threads: int = 1, revo
 def periodic_runs() -> None:
     from rotor_exudyn.run import run_flight
 
-    for method, threads in (("march", 1), ("newton-picard", 1), ("newton-picard", 2)):
+    for method, threads, processes in (("march", 1, 1), ("newton-picard", 1, 1), ("newton-picard", 2, 1), ("newton-picard", 1, 2)):
         run = run_flight(DATA / "blade.toml", DATA / "c9017" / "case.toml", "multibody",
-                         FlightSettings(progress=False, periodic_method=method, threads=threads),
+                         FlightSettings(progress=False, periodic_method=method, threads=threads, processes=processes),
                          swashplate=SwashplateCoupling(sp.load_parameters(), 75.0))
         harmonics = run.servo_loads.harmonics().values()
         four = max(h.amplitude[n] for h in harmonics for n in (4, 8, 12))
         other = max(h.amplitude[n] for h in harmonics for n in range(1, 13) if n % 4)
-        print(f"to periodic, {method}, {threads} thread{'s' if threads > 1 else ''}: {run.solution.revolutions} revolutions (converged {run.solution.converged}), "
+        print(f"to periodic, {method}, {threads} thread{'s' if threads > 1 else ''}, {processes} "
+              f"process{'es' if processes > 1 else ''}: {run.solution.revolutions} revolutions (converged {run.solution.converged}), "
               f"{run.solution.wall_s:.1f} s, other / 4n servo harmonics {other / four:.1e}   target 10 revolutions")
 
 

@@ -329,7 +329,7 @@ def summary(run: FlightRun, failure: str | None = None) -> dict:
                          "ratio": run.thrust.ratio, "margin": run.thrust.margin, "enforced": run.thrust.enforced},
     }
     if solution.formulation == "multibody":
-        data["threads"] = run.settings.threads
+        data["threads"], data["processes"] = run.settings.threads, run.settings.processes
     data["blades"] = len(solution.loads)
     if len(solution.loads) > 1:
         data["per_blade"] = [_blade_summary(k, blade) for k, blade in enumerate(solution.loads, start=1)]

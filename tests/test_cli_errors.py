@@ -74,6 +74,7 @@ def test_blade_and_flight_files_that_disagree_are_input_errors(tmp_path, capsys,
     (["run", "--tolerance", "0"], "must be a finite number > 0"),
     (["run", "--threads", "0"], "must be >= 1"),
     (["run", "--threads", "two"], "--threads"),
+    (["run", "--processes", "0"], "must be >= 1"),
     (["run", "--tolerance=-1e-3"], "must be a finite number > 0"),
     (["frequencies", UH60A / "blade.toml", "--modes", "0"], "must lie in [1, 60]"),
     (["airloads", C8534, "--harmonics", "500"], "must lie in [0, 180]"),
@@ -310,13 +311,15 @@ def test_the_default_periodic_method_corrects_only_the_multibody_rotor(formulati
     assert periodic_method("march", formulation) == "march"
 
 
-@pytest.mark.parametrize("formulation, recorded", [("multibody", 2), ("fem", None)])
-def test_the_threads_asked_for_are_recorded_for_exudyn_only(tmp_path, capsys, formulation, recorded):
-    """``--threads`` is Exudyn's: the multibody summary records it, the FEM's has no such key."""
-    code, _ = run_cli(["run", "--formulation", formulation, "--periodic", "march", "--threads", "2", "--max-revolutions", "1",
-                       "--out", tmp_path / "o"], capsys)
+@pytest.mark.parametrize("formulation, recorded", [("multibody", True), ("fem", False)])
+def test_the_threads_and_processes_asked_for_are_recorded_for_exudyn_only(tmp_path, capsys, formulation, recorded):
+    """``--threads`` and ``--processes`` are the multibody solver's: its summary records them, the
+    FEM's has no such keys."""
+    code, _ = run_cli(["run", "--formulation", formulation, "--periodic", "march", "--threads", "2", "--processes", "3",
+                       "--max-revolutions", "1", "--out", tmp_path / "o"], capsys)
     assert code == 4
-    assert json.loads((tmp_path / "o" / "summary.json").read_text()).get("threads") == recorded
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert (summary.get("threads"), summary.get("processes")) == ((2, 3) if recorded else (None, None))
 
 
 def test_a_rotor_case_whose_pitch_links_differ_from_the_swashplate_files_is_an_input_error(tmp_path, capsys):

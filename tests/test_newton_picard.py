@@ -150,10 +150,11 @@ def test_newton_picard_reaches_the_marchs_periodic_state_in_at_most_10_revolutio
     revolution without a correction changes it by less than the periodicity tolerance. Its loads
     agree with the march's to 2.5e-3 of each group's scale: the march's own error against a
     reference trimmed to 1e-3 deg is 8.9e-4 (trimmed to 0.01 deg), Newton-Picard's 1.9e-4, and its
-    spectral radius of 0.6 moves the periodic state by 7e-4 (docs/periodic_solution.md)."""
+    spectral radius of 0.6 moves the periodic state by 7e-4 (docs/periodic_solution.md). The
+    linearised revolution is shared with a forked copy of the process, as ``run`` does on two cores."""
     rotor, flight = uh60a
     target = TrimTarget.from_controls(flight.spec.controls)
-    settings = FlightSettings(progress=False, periodic_method="newton-picard")
+    settings = FlightSettings(progress=False, periodic_method="newton-picard", processes=2)
     blade = build_formulation("multibody", rotor, flight, settings, 1)
     solution = solve_flight(blade, target, settings, accelerator=newton_picard(blade, rotor, flight, settings, target))
     assert solution.converged and solution.revolutions <= 10

@@ -208,11 +208,12 @@ def newton_picard_run():
     """The same flight with ``--periodic newton-picard``: blade 1 and the plate corrected, first
     with the modal FEM's map, then with the rotor's own, linearised along the second corrected
     revolution; blades 2-4 set to blade 1's states at their azimuths after each revolution,
-    corrected with the map's passing states."""
+    corrected with the map's passing states. The linearised revolution shared with a forked copy
+    of the process (``FlightSettings.processes``, as ``run`` does on two cores)."""
     from rotor_exudyn.run import run_flight
 
     return run_flight(DATA / "blade.toml", DATA / "c9017" / "case.toml", "multibody",
-                      FlightSettings(progress=False, periodic_method="newton-picard"),
+                      FlightSettings(progress=False, periodic_method="newton-picard", processes=2),
                       swashplate=SwashplateCoupling(sp.load_parameters(), 75.0))
 
 

@@ -1,5 +1,6 @@
 """The tangent of the multibody blade's time integration (``rotor_exudyn.multibody.tangent``),
 against marches from a changed state differenced on the same blade."""
+import os
 from pathlib import Path
 
 import exudyn as exu
@@ -12,6 +13,7 @@ from rotor_exudyn.flight.trim import TrimTarget
 from rotor_exudyn.inputs import load_case
 from rotor_exudyn.multibody.state import write_node_rotations
 from rotor_exudyn.multibody.tangent import StateChanges, read_state
+from rotor_exudyn.multibody.tangent_share import TangentCopyFailure, TangentShare, column_shares
 from rotor_exudyn.run import build_formulation
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "uh60a"
@@ -101,3 +103,57 @@ def test_the_tangent_of_a_quarter_revolution_is_the_derivative_of_the_march(blad
         error = np.abs(carried[:, 0] - marched).max() / np.abs(marched).max()
         assert error < tolerance, (name, error)
 
+
+
+def _carried(blade, t0, changes, share=None):
+    """``changes`` carried along 30 steps from t0, restarted from the state saved at t0."""
+    solver = blade._solver
+    blade.carry_tangent(changes, share)
+    solver.it.startTime, solver.it.endTime = t0, t0 + 30 * blade.step_s
+    assert blade._solve_revolution(blade.model.mbs)
+    return blade.take_tangent(), blade.shared_results
+
+
+def test_a_forked_copy_carries_its_columns_as_this_process_does(blade_after_a_revolution):
+    """The same two changes twice, shared between this process and one forked copy
+    (``multibody.tangent_share``): each carries one pair along 30 steps from the same state and
+    groups the columns alike, so the two pairs must agree bit for bit. A copy that marched another
+    state, or columns mixed up in the return, would differ at once."""
+    blade = blade_after_a_revolution
+    data, t0 = blade.model.mbs.systemData, blade.period_s
+    saved = data.GetSystemState(CURRENT)
+    n = len(read_state(data)[0])
+    v = np.zeros((n, 2))
+    v[[n // 3, 2 * n // 3], [0, 1]] = 1e-3
+    twice = StateChanges.of_motion(np.zeros((n, 4)), np.hstack([v, v]))
+    blade.restart_with_consistent_accelerations(t0)
+    own, copies = _carried(blade, t0, twice, TangentShare(2, lambda end: end.q))
+    data.SetSystemState(saved, CURRENT)
+    data.SetSystemState(saved, START_OF_STEP)
+    assert own.q.shape[1] == 2 and len(copies) == 1
+    assert np.abs(own.q).max() > 0.0
+    assert np.array_equal(own.q, copies[0])
+
+
+@pytest.mark.parametrize("columns, processes, shares", [(5, 3, [[0, 1], [2, 3], [4]]), (2, 3, [[0], [1]]), (4, 1, [[0, 1, 2, 3]])])
+def test_the_columns_are_shared_in_order_this_process_first(columns, processes, shares):
+    assert [list(share) for share in column_shares(columns, processes)] == shares
+
+
+def test_a_copy_that_fails_is_reported_and_ended(blade_after_a_revolution):
+    blade = blade_after_a_revolution
+    data, t0 = blade.model.mbs.systemData, blade.period_s
+    saved = data.GetSystemState(CURRENT)
+    n = len(read_state(data)[0])
+    changes = StateChanges.of_motion(np.zeros((n, 2)), np.eye(n)[:, [20, 40]] * 1e-3)
+
+    def fail(end):
+        raise ValueError("no result from this copy")
+
+    blade.restart_with_consistent_accelerations(t0)
+    with pytest.raises(TangentCopyFailure, match="no result from this copy"):
+        _carried(blade, t0, changes, TangentShare(2, fail))
+    data.SetSystemState(saved, CURRENT)
+    data.SetSystemState(saved, START_OF_STEP)
+    with pytest.raises(ChildProcessError):
+        os.waitpid(-1, os.WNOHANG)   # no copy left behind

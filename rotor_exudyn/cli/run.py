@@ -8,6 +8,7 @@ Exit codes: 0 converged, 2 input error, 3 solver failure, 4 not converged, 130 i
 from __future__ import annotations
 
 import json
+import os
 import sys
 from dataclasses import replace
 from pathlib import Path
@@ -28,6 +29,8 @@ DATA = Path(__file__).resolve().parent.parent.parent / "data" / "uh60a"
 DEFAULT_CASE = DATA / "c8534" / "case.toml"
 DEFAULT_BLADE = DATA / "blade.toml"
 DEFAULT_SWASHPLATE = DATA / "swashplate.toml"
+# Two processes are what was measured (a 2-core VM); more would split the tangent further.
+MAX_DEFAULT_PROCESSES = 2
 
 
 def add_case_arguments(parser) -> None:
@@ -37,7 +40,8 @@ def add_case_arguments(parser) -> None:
 
 
 def add_march_arguments(parser) -> None:
-    """--max-revolutions, --tolerance, --error-tolerance and --allow-thrust-mismatch (read back by ``march_settings``)."""
+    """--max-revolutions, --tolerance, --error-tolerance, --processes and --allow-thrust-mismatch (read back by
+    ``march_settings``)."""
     defaults = FlightSettings()
     parser.add_argument("--max-revolutions", metavar="N", type=positive_int, default=defaults.max_revolutions,
                         help=f"revolution cap, >= 1 [{defaults.max_revolutions}]")
@@ -46,13 +50,19 @@ def add_march_arguments(parser) -> None:
     parser.add_argument("--error-tolerance", metavar="TOL", type=positive_float, default=None,
                         help="also wait until the estimated remaining error (summary.json estimated_error) is below TOL "
                              "[not required]")
+    parser.add_argument("--processes", metavar="N", type=positive_int, default=default_processes(),
+                        help="processes that carry the linearised revolution of the multibody Newton-Picard (its tangent "
+                             "shared with forked copies of this process; Linux and macOS, with --threads 1): with 2 a single "
+                             "UH-60A blade takes 3.8 s instead of 4.6, counter 9017 on the 75 kg plate 19 s instead of 23, "
+                             "the answer the same to round-off (1e-10) "
+                             f"[the cores this process may use, at most {MAX_DEFAULT_PROCESSES}: {default_processes()}]")
     parser.add_argument("--allow-thrust-mismatch", action="store_true",
                         help="accept airloads whose thrust differs from the flight's weight by more than 30 %% (recorded in summary.json)")
 
 
 def march_settings(args) -> FlightSettings:
     return FlightSettings(max_revolutions=args.max_revolutions, periodic_tolerance=args.tolerance,
-                          error_tolerance=args.error_tolerance)
+                          error_tolerance=args.error_tolerance, processes=args.processes)
 
 
 def add_cli(commands) -> None:
@@ -120,6 +130,12 @@ def _run(args) -> int:
     if solution.synthetic_inputs:
         print("note: the inputs are SYNTHETIC stand-ins, not flight data (see their provenance lines)")
     return EXIT_OK if solution.converged else EXIT_NOT_CONVERGED
+
+
+def default_processes() -> int:
+    """The cores this process may use, at most ``MAX_DEFAULT_PROCESSES``."""
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    return max(1, min(cores, MAX_DEFAULT_PROCESSES))
 
 
 def periodic_method(choice: str, formulation: str) -> str:

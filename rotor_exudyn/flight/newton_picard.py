@@ -24,7 +24,7 @@ take down the start-up, which is too large for a linear map.
 A single blade replaces the FEM's map by its own from its ``LINEARISED_REVOLUTION``-th corrected
 revolution on: that revolution carries the tangent of Exudyn's integration along for the 24 modal
 directions (``multibody.tangent``), and the map is the change read at its end per direction written
-at its start (``BladeCorrector.written_changes``, ``adopt_map``). The FEM's map is only a model of
+at its start (``BladeCorrector.written_changes``, ``map_columns``). The FEM's map is only a model of
 the blade (a mode of 0.39 in it is 0.77 in the blade's own, measured), and with it Newton-Picard
 needed 12-13 revolutions; with the blade's own, 10. The FEM's map still gives the sensitivities to
 the controls and of the root pitch.
@@ -56,6 +56,7 @@ from rotor_exudyn.fem.mesh import DOFS_PER_NODE, INTERNAL_PER_ELEMENT, NODE_DOFS
 from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
 from rotor_exudyn.multibody.state import NodeStates, node_change, read_node_states, write_node_rotations, write_node_states
 from rotor_exudyn.multibody.tangent import StateChanges, differenced_on_write, read_along, read_state
+from rotor_exudyn.multibody.tangent_share import TangentShare
 
 
 # Multipliers above this are solved for; the rest decay in the march (measured on 8534: 0.85 or
@@ -189,14 +190,17 @@ class BladeCorrector:
         half = self.map.monodromy.shape[0] // 2
         return WRITE_STEP / np.abs(self.map.basis[:, j % half]).max() * (1.0 if j < half else self._omega)
 
-    def adopt_map(self, changes: StateChanges) -> None:
-        """Solve with the blade's own one-revolution map from here on: ``changes``, carried from
+    def map_columns(self, changes: StateChanges) -> np.ndarray:
+        """The blade's own one-revolution map's columns: ``changes``, carried from
         ``written_changes`` at the revolution's start to its end, read and projected as a
         revolution's change is (differenced; the state is restored)."""
         end = read_node_states(self._mbs, self._hub, self._nodes, self._offset)
-        columns = read_along(self._mbs.systemData, changes,
-                             lambda: self.modal(node_change(read_node_states(self._mbs, self._hub, self._nodes, self._offset),
-                                                            end, self._omega), end.axes))
+        return read_along(self._mbs.systemData, changes,
+                          lambda: self.modal(node_change(read_node_states(self._mbs, self._hub, self._nodes, self._offset),
+                                                         end, self._omega), end.axes))
+
+    def adopt_map(self, columns: np.ndarray) -> None:
+        """Solve with the blade's own one-revolution map (``map_columns``) from here on."""
         self._use(columns)
 
     def begin_revolution(self) -> None:
@@ -343,13 +347,16 @@ class NewtonPicard:
         self._corrected += 1
         self.lead.begin_revolution()
         if self._corrected == self.linearised_revolution:
-            self._formulation.carry_tangent(self.lead.written_changes())
+            processes = self._formulation.settings.processes
+            self._formulation.carry_tangent(self.lead.written_changes(),
+                                            TangentShare(processes, self.lead.map_columns) if processes > 1 else None)
         return None if self.followers is None else self.followers.observe
 
     def finish_revolution(self, loads: BladeLoads, target: TrimTarget, trim_jacobian: np.ndarray) -> NewtonPicardStep:
         """Write the lead's correction towards the periodic state and set the followers; the control step."""
         if self._corrected == self.linearised_revolution:
-            self.lead.adopt_map(self._formulation.take_tangent())
+            columns = self.lead.map_columns(self._formulation.take_tangent())
+            self.lead.adopt_map(np.hstack([columns, *self._formulation.shared_results]))
             self.multipliers, self.map_source = self.lead.multipliers, "blade (linearised)"
         residual, to_fixed_point = self.lead.to_fixed_point()
         predicted = pitch_harmonics(loads.root_pitch_rad) + self.lead.map.pitch_state @ to_fixed_point

@@ -48,6 +48,7 @@ from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
 from rotor_exudyn.multibody.state import node_change, read_node_states
 from rotor_exudyn.multibody.swashplate import read_plate_state, write_plate_state
 from rotor_exudyn.multibody.tangent import CURRENT, StateChanges, differenced_on_write, read_along, read_state
+from rotor_exudyn.multibody.tangent_share import TangentShare
 
 # The corrected revolution that carries the rotor's tangent. Measured on counters 9017 / 8534 at
 # 75 kg: along the first, 12 / 11 revolutions to periodic; along the second, 11 / 10. Linearised
@@ -107,7 +108,8 @@ class RotorNewtonPicard(NewtonPicard):
         self._plate_start = self._plate_state()
         if self._corrected != self._rotor_revolution:
             return hook
-        self._formulation.carry_tangent(self._written_changes())
+        processes = self._formulation.settings.processes
+        self._formulation.carry_tangent(self._written_changes(), TangentShare(processes, self._shared_reads) if processes > 1 else None)
         self._passing = {}
 
         def observe(azimuth_deg: float) -> None:
@@ -118,7 +120,7 @@ class RotorNewtonPicard(NewtonPicard):
 
     def finish_revolution(self, loads: BladeLoads, target: TrimTarget, trim_jacobian: np.ndarray) -> NewtonPicardStep:
         if self._corrected == self._rotor_revolution:
-            self._adopt(self._formulation.take_tangent())
+            self._adopt(self._formulation.take_tangent(), self._formulation.shared_results)
         if self._map is None:
             return super().finish_revolution(loads, target, trim_jacobian)
         fem = self.lead.map
@@ -202,9 +204,20 @@ class RotorNewtonPicard(NewtonPicard):
         if step in self.followers.steps:
             self._passing[step] = self._read_tangent(self._formulation.current_tangent, slice(0, self._n))
 
-    def _adopt(self, changes: StateChanges) -> None:
-        """The rotor's map from the tangent carried along the revolution, and the round trip."""
-        self._map = self._read_tangent(changes, slice(None))
+    def _shared_reads(self, changes: StateChanges) -> tuple[dict[int, np.ndarray], np.ndarray]:
+        """In a forked copy carrying a share of the tangent (``multibody.tangent_share``), at the
+        revolution's end: its passing reads and its columns of the map."""
+        return self._passing, self._read_tangent(changes, slice(None))
+
+    def _adopt(self, changes: StateChanges, shared: list) -> None:
+        """The rotor's map and passing maps from the tangent carried along the revolution (this
+        process's columns first, then each forked copy's, ``_shared_reads``), and the round trip."""
+        maps, passings = [self._read_tangent(changes, slice(None))], [self._passing]
+        for passing, columns in shared:
+            maps.append(columns)
+            passings.append(passing)
+        self._map = np.hstack(maps)
+        self._passing = {step: np.hstack([passing[step] for passing in passings]) for step in self._passing}
         lead = self._model.blades[0]
         start = read_node_states(self._model.mbs, self._model.hub_node, lead.beam.nodes, lead.azimuth_offset_rad)
         self._round_trip = self._differenced(lambda: self._read(start))

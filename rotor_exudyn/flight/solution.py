@@ -44,6 +44,12 @@ class FlightSettings:
         of the section moments over a revolution, 5e-9 of the servo peak to peak after
         Newton-Picard, whose differenced maps carry it). Measured on a 2-core VM with 2 threads: the four blades on the
         plate 13 % faster, a single blade no faster (docs/swashplate_rotor.md)
+    processes : processes that carry the multibody Newton-Picard's linearised revolution: its
+        tangent's columns are shared with forked copies of the process
+        (``multibody.tangent_share``; one process where the platform cannot fork or Exudyn runs
+        threads). The answer is the same to round-off (the linear algebra groups the columns
+        differently: 1e-10 of the servo loads, measured); with 2 on a 2-core VM a single UH-60A
+        blade 3.8 s instead of 4.6 s, the rotor on the plate 18.8 instead of 22.7 s
     """
 
     steps_per_rev: int = 360
@@ -62,12 +68,15 @@ class FlightSettings:
     progress: bool = True
     periodic_method: str = "march"
     threads: int = 1
+    processes: int = 1
 
     def __post_init__(self):
         if self.periodic_method not in PERIODIC_METHODS:
             raise ValueError(f"unknown periodic method {self.periodic_method!r}: one of {', '.join(PERIODIC_METHODS)}")
-        if isinstance(self.threads, bool) or not (isinstance(self.threads, numbers.Integral) and self.threads >= 1):
-            raise ValueError(f"threads must be an integer >= 1, got {self.threads!r}")
+        for name in ("threads", "processes"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not (isinstance(value, numbers.Integral) and value >= 1):
+                raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
 
 
 @dataclass(frozen=True)

@@ -30,6 +30,7 @@ from rotor_exudyn.multibody.loads import BladeInputs, ServoControl, make_pre_ste
 from rotor_exudyn.multibody.outputs import interpolation_matrix, root_angles, station_moments
 from rotor_exudyn.multibody.rotor import RotorModel, precone_rotation, stiffness_damping_factor
 from rotor_exudyn.multibody.tangent import StateChanges, read_state, step_tangent
+from rotor_exudyn.multibody.tangent_share import TangentShare, can_share, carry_shared
 from rotor_exudyn.swashplate.dynamics import servo_loads_from_motion
 from rotor_exudyn.swashplate.seven_dof import build_coupled_model, servo_pitch_jacobian
 
@@ -83,6 +84,8 @@ class MultibodyFormulation:
         self.last_servo_loads: ServoLoads | None = None
         self._settling: float | None = None   # build_rotor leaves the nominal damping in place
         self._tangent: StateChanges | None = None
+        self._share: TangentShare | None = None
+        self.shared_results: list = []
 
     # --- the Formulation protocol ----------------------------------------------------------
 
@@ -176,10 +179,12 @@ class MultibodyFormulation:
     def spectral_radius(self) -> float:
         return float(self._simulation.timeIntegration.generalizedAlpha.spectralRadius)
 
-    def carry_tangent(self, changes: StateChanges) -> None:
+    def carry_tangent(self, changes: StateChanges, share: TangentShare | None = None) -> None:
         """Carry ``changes`` of the state at the start of the next revolution along it
-        (``multibody.tangent``); ``take_tangent`` then returns them at its end."""
-        self._tangent = changes
+        (``multibody.tangent``); ``take_tangent`` then returns them at its end. With ``share``
+        forked copies of the process carry the later columns (``multibody.tangent_share``):
+        ``take_tangent`` returns this process's first share, ``shared_results`` the copies'."""
+        self._tangent, self._share, self.shared_results = changes, share, []
 
     @property
     def current_tangent(self) -> StateChanges | None:
@@ -195,20 +200,31 @@ class MultibodyFormulation:
 
     def _solve_revolution(self, mbs) -> bool:
         """The solver's steps from its start to its end time (a revolution) in one call; with a
-        tangent to carry, one step at a time."""
+        tangent to carry, one step at a time (its columns shared with forked copies if asked)."""
         solver = self._solver
         if self._tangent is None:
             return solver.SolveSteps(mbs, self._simulation)
+        share, self._share = self._share, None
+        # Forking a process whose Exudyn runs threads would copy a task manager without its threads.
+        if share is None or share.processes == 1 or not can_share() or self.settings.threads > 1:
+            return self._carry_along(mbs, self._tangent) is not None
+        self._tangent, self.shared_results = carry_shared(self._tangent, share, lambda part: self._carry_along(mbs, part))
+        return self._tangent is not None
+
+    def _carry_along(self, mbs, changes: StateChanges) -> StateChanges | None:
+        """The revolution step by step, carrying ``changes``: them at its end, or None if a step failed."""
+        solver = self._solver
+        self._tangent = changes
         start, end = solver.it.startTime, solver.it.endTime
         for i in range(int(round((end - start) / self.step_s))):
             begin = read_state(mbs.systemData)
             solver.it.startTime, solver.it.endTime = start + i * self.step_s, start + (i + 1) * self.step_s
             if not solver.SolveSteps(mbs, self._simulation):
-                return False
+                return None
             self._tangent = step_tangent(solver, mbs, self._simulation, self.step_s, begin, self._tangent,
                                          self.model.span_dampings, self.model.hub_angle_coordinate)
         solver.it.startTime, solver.it.endTime = start, end
-        return True
+        return self._tangent
 
     @property
     def newton_iterations_per_step(self) -> float:
