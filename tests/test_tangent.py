@@ -150,10 +150,14 @@ def test_a_copy_that_fails_is_reported_and_ended(blade_after_a_revolution):
     def fail(end):
         raise ValueError("no result from this copy")
 
+    def children():
+        """This process's child processes, running or not yet reaped (Linux)."""
+        return set(Path(f"/proc/self/task/{os.getpid()}/children").read_text().split())
+
+    before = children()
     blade.restart_with_consistent_accelerations(t0)
     with pytest.raises(TangentCopyFailure, match="no result from this copy"):
         _carried(blade, t0, changes, TangentShare(2, fail))
     data.SetSystemState(saved, CURRENT)
     data.SetSystemState(saved, START_OF_STEP)
-    with pytest.raises(ChildProcessError):
-        os.waitpid(-1, os.WNOHANG)   # no copy left behind
+    assert children() == before   # the copy was reaped
