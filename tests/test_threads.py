@@ -14,7 +14,11 @@ from rotor_exudyn.multibody.rotor import MultibodyOptions, build_rotor
 from rotor_exudyn.multibody.swashplate import SwashplateCoupling
 
 DATA = sp.DEFAULT_PARAMETERS.parent
-BLADE_OUTPUTS = ("pitch_link_N", "flap_moment_Nm", "chord_moment_Nm", "torsion_Nm")
+# Round-off bounds, each about four times the largest of five runs' difference after one
+# revolution, of the output's largest value: flap 1.7e-11, chord 1.2e-10, torsion 1.1e-11,
+# pitch link 8.2e-13 (measured).
+BLADE_BOUNDS = {"flap_moment_Nm": 7e-11, "chord_moment_Nm": 5e-10, "torsion_Nm": 5e-11, "pitch_link_N": 3.5e-12}
+SERVO_BOUND = 1e-13    # the largest of five: 2.5e-14
 
 
 def first_revolution(threads: int):
@@ -31,18 +35,17 @@ def first_revolution(threads: int):
 
 
 def test_two_threads_give_the_one_threads_loads_to_round_off():
-    """The threads only reorder Exudyn's sums over the bodies and connectors. Measured after one
-    revolution: 1.2e-10 of the largest chord moment (the section moments come from differences
-    of neighbouring nodes' states, which amplify the 5e-14 of the coordinates), 6e-13 of the
-    pitch-link load, 1e-14 of the servo loads; the bound allows the round-off a few times that
-    growth. A race between threads would show as differences of the loads' own size. Each run
-    checks that Exudyn ran with the threads asked for."""
+    """The threads only reorder Exudyn's sums over the bodies and connectors, and the order
+    changes from run to run: the bounds (above) are round-off, the section moments' largest as
+    they come from differences of neighbouring nodes' states, which amplify the 5e-14 of the
+    coordinates. A race between threads would show as differences of the loads' own size. Each
+    run checks that Exudyn ran with the threads asked for."""
     one, servo_one = first_revolution(1)
     two, servo_two = first_revolution(2)
-    for name in BLADE_OUTPUTS:
+    for name, bound in BLADE_BOUNDS.items():
         a, b = (np.array([getattr(blade, name) for blade in run]) for run in (one, two))
-        assert np.abs(a - b).max() <= 4e-10 * np.abs(a).max(), name
-    assert np.abs(servo_one - servo_two).max() <= 4e-10 * np.abs(servo_one).max()
+        assert np.abs(a - b).max() <= bound * np.abs(a).max(), name
+    assert np.abs(servo_one - servo_two).max() <= SERVO_BOUND * np.abs(servo_one).max()
 
 
 @pytest.mark.parametrize("threads", [0, -1, 1.5, True])

@@ -42,8 +42,9 @@ class FlightSettings:
         factorisation stays serial). With 1 a run repeats bit for bit; with more, Exudyn's sums
         change order from run to run and the answer by round-off (5e-14 of the coordinates, 1e-10
         of the section moments over a revolution, 5e-9 of the servo peak to peak after
-        Newton-Picard, whose differenced maps carry it). Measured on a 2-core VM with 2 threads: the four blades on the
-        plate 13 % faster, a single blade no faster (docs/swashplate_rotor.md)
+        Newton-Picard, whose differenced maps carry it). Measured on a 2-core VM with 2 threads:
+        the four blades on the plate 13 % faster, a single blade no faster
+        (docs/swashplate_rotor.md)
     processes : processes that carry the multibody Newton-Picard's linearised revolution: its
         tangent's columns are shared with forked copies of the process
         (``multibody.tangent_share``; one process where the platform cannot fork or Exudyn runs

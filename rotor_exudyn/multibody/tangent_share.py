@@ -5,9 +5,10 @@ Carrying m changes along a revolution costs about 2 m of Exudyn's residuals a st
 30 unknowns ten times an ordinary revolution. The columns are independent of each other (each
 step's linearised equations are solved column by column with the same factorisation), so copies
 of the process forked at the revolution's start, each marching the same revolution and carrying
-its own columns, give each column exactly as one process would: the answer is the same bit for
-bit. This process carries the first share; each copy runs ``finish`` on its share at the
-revolution's end and sends the (picklable) result back through a pipe, then exits.
+its own columns, give each column as one process would. Not bit for bit: the factorisation's solve
+and the dampers' products group the columns, and the last bits follow the grouping (the rotor's
+loads 1e-10 apart, measured). This process carries the first share; each copy runs ``finish`` on
+its share at the revolution's end and sends the (picklable) result back through a pipe, then exits.
 
 A copy prints nothing (its output goes to the null device), ignores Ctrl-C (this process handles
 it and ends the copies) and never returns into the caller: whatever it raises is sent back as a
