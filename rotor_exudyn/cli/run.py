@@ -42,7 +42,7 @@ def add_case_arguments(parser) -> None:
 def add_march_arguments(parser) -> None:
     """--max-revolutions, --tolerance, --error-tolerance, --processes and --allow-thrust-mismatch (read back by
     ``march_settings``)."""
-    defaults = FlightSettings()
+    defaults, processes = FlightSettings(), default_processes()
     parser.add_argument("--max-revolutions", metavar="N", type=positive_int, default=defaults.max_revolutions,
                         help=f"revolution cap, >= 1 [{defaults.max_revolutions}]")
     parser.add_argument("--tolerance", metavar="TOL", type=positive_float, default=defaults.periodic_tolerance,
@@ -50,12 +50,12 @@ def add_march_arguments(parser) -> None:
     parser.add_argument("--error-tolerance", metavar="TOL", type=positive_float, default=None,
                         help="also wait until the estimated remaining error (summary.json estimated_error) is below TOL "
                              "[not required]")
-    parser.add_argument("--processes", metavar="N", type=positive_int, default=default_processes(),
+    parser.add_argument("--processes", metavar="N", type=positive_int, default=processes,
                         help="processes that carry the linearised revolution of the multibody Newton-Picard (its tangent "
                              "shared with forked copies of this process; Linux and macOS, with --threads 1): with 2 a single "
                              "UH-60A blade takes 3.8 s instead of 4.6, counter 9017 on the 75 kg plate 19 s instead of 23, "
                              "the answer the same to round-off (1e-10) "
-                             f"[the cores this process may use, at most {MAX_DEFAULT_PROCESSES}: {default_processes()}]")
+                             f"[the cores this process may use, at most {MAX_DEFAULT_PROCESSES}: {processes}]")
     parser.add_argument("--allow-thrust-mismatch", action="store_true",
                         help="accept airloads whose thrust differs from the flight's weight by more than 30 %% (recorded in summary.json)")
 

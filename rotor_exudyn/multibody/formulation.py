@@ -74,7 +74,7 @@ class MultibodyFormulation:
             # A massless plate has no accelerations to start from (its mass matrix is zero).
             self._simulation.timeIntegration.generalizedAlpha.computeInitialAccelerations = False
         self._solver = exu.MainSolverImplicitSecondOrder()
-        self._initialised = False
+        self._initialised = self._closed = False
         self._revolution = 0
         plate = model.swashplate
         if plate is not None and not isinstance(inputs.control, ServoControl):
@@ -109,6 +109,8 @@ class MultibodyFormulation:
             _set_damping(self.model, settling_ratio)
             self._settling = settling_ratio
         self._on_azimuth = on_azimuth
+        if self._closed:
+            raise RuntimeError("the formulation's solver was finished (close): a new start would lose the integrator's state")
         if not self._initialised:
             self._solver.InitializeSolver(mbs, self._simulation)
             self._initialised = True
@@ -140,9 +142,9 @@ class MultibodyFormulation:
         """Finish with Exudyn's solver. With threads its task manager, which is global, would still
         run when the next model starts (Exudyn then warns and stops it). The formulation cannot
         march after this."""
-        if self._initialised:
+        if self._initialised and not self._closed:
             self._solver.FinalizeSolver(self.model.mbs, self._simulation)
-            self._initialised = False
+        self._closed = True
 
     def restart_with_consistent_accelerations(self, t: float | None = None) -> None:
         """Restart the integrator from the present state with accelerations consistent with it: the
