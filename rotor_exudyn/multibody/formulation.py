@@ -257,8 +257,7 @@ def _set_damping(model: RotorModel, settling_ratio: float | None) -> None:
         beta += 2.0 * settling_ratio / (5.0 * omega)
     model.set_span_damping(settling_ratio or 0.0)
     for blade in model.blades:
-        for damper, unit in zip(blade.element_dampers, blade.element_damping_unit):
-            mbs.SetObjectParameter(damper, "damping", beta * unit)
+        blade.structural_dampers.set_beta(mbs, beta)
 
 
 def generalized_alpha(spectral_radius: float) -> tuple[float, float, float, float]:

@@ -404,8 +404,7 @@ def _set_settling_damping(model: RotorModel, settings: FreeDecaySettings) -> Non
         pitch_damping = 2.0 * zeta * np.sqrt(spring * inertia)
         mbs.SetObjectParameter(blade.pitch_link, "damping", pitch_damping / blade.horn_arm_m**2)
     beta = 2.0 * zeta / (settings.settle_reference_per_rev * omega)
-    for damper, unit in zip(blade.element_dampers, blade.element_damping_unit):
-        mbs.SetObjectParameter(damper, "damping", beta * unit)
+    blade.structural_dampers.set_beta(mbs, beta)
 
 
 def _switch_off_damping(model: RotorModel) -> None:
@@ -414,8 +413,7 @@ def _switch_off_damping(model: RotorModel) -> None:
         mbs.SetObjectParameter(blade.bearing, "damping", np.zeros((6, 6)))
     if blade.pitch_link is not None:
         mbs.SetObjectParameter(blade.pitch_link, "damping", 0.0)
-    for damper in blade.element_dampers:
-        mbs.SetObjectParameter(damper, "damping", np.zeros((6, 6)))
+    blade.structural_dampers.set_beta(mbs, 0.0)
     # The span dampers act only through the flight's pre-step function, which the free decay replaces.
 
 

@@ -42,6 +42,7 @@ from rotor_exudyn.inputs.damping import DampingSpec
 from rotor_exudyn.multibody.beam import BeamHandles, add_beam, rigid_rotation_velocities
 from rotor_exudyn.multibody.blade import DEFAULT_SWEPT_ELEMENTS, blade_geometry, rotation_about_z
 from rotor_exudyn.multibody.span_damping import SpanDamping, add_span_damping
+from rotor_exudyn.multibody.structural_damping import StructuralDampers, add_structural_dampers
 from rotor_exudyn.multibody.swashplate import SwashplateCoupling, SwashplateHandles, add_swashplate
 from rotor_exudyn.swashplate.geometry import pitch_link_geometry
 
@@ -61,8 +62,9 @@ class MultibodyOptions:
         flap and lag ratios of the rigid hinge modes; stiffness-proportional structural damping
         of the beam, as the ratio it gives at ``structural_frequency_per_rev`` (zeta = beta omega
         / 2). Exudyn's geometrically exact beam ignores its section damping matrix, so the
-        structural damping is provided by rotational dampers between consecutive nodes (bending
-        and torsion), c = beta EI / L and beta GJ / L, acting on the relative angular velocity.
+        structural damping is provided by dampers between consecutive nodes
+        (``multibody.structural_damping``): c = beta EI / L and beta GJ / L on the relative
+        angular velocity, beta EA / L on the element chord's length rate.
     """
 
     swept_elements: int = DEFAULT_SWEPT_ELEMENTS
@@ -92,8 +94,7 @@ class BladeHandles:
     horn_arm_m: float                # signed horn arm (+ leading-edge link)
     horn_local_m: np.ndarray | None  # (3,) horn point in the root node's frame (None without pitch link)
     pitch_link_stiffness_N_per_m: float
-    element_dampers: tuple[int, ...]
-    element_damping_unit: tuple[np.ndarray, ...]   # per damper: damping matrix per unit beta [N m s/rad]
+    structural_dampers: StructuralDampers         # each element's bending-torsion and extension dampers
     bearing_damping: np.ndarray | None              # (6, 6) nominal bearing damping
     span_damping: SpanDamping | None                # distributed flap and lag damping (articulated roots)
 
@@ -204,17 +205,17 @@ def _add_blade(mbs, case, options, hub_body, geometry_B, psi_k, modes: RigidHing
     link_sensor = None if pitch_link is None else mbs.AddSensor(
         eii.SensorObject(objectNumber=pitch_link, outputVariableType=exu.OutputVariableType.Force, storeInternal=True, writeToFile=False)
     )
-    dampers, unit = _add_element_dampers(mbs, beam, stiffness_damping_factor(case, options))
-    # The structural damper of an element carries the viscous part of its section moment.
+    structural = add_structural_dampers(mbs, beam, stiffness_damping_factor(case, options))
+    # The bending-torsion damper of an element carries the viscous part of its section moment.
     damper_sensors = tuple(
         mbs.AddSensor(eii.SensorObject(objectNumber=d, outputVariableType=exu.OutputVariableType.TorqueLocal, storeInternal=True, writeToFile=False))
-        for d in dampers
+        for d in structural.rotational
     )
     bearing_damping = None if bearing is None else np.asarray(mbs.GetObjectParameter(bearing, "damping"))
     return BladeHandles(
         psi_k, beam, root_joint, bearing, pitch_link, base_node, base_constraint, lag_damper, node_forces, node_torques,
         moment_sensors, damper_sensors, force_sensors, root_sensor, link_sensor, root_frame_R, arm, horn_local, k_pl,
-        dampers, unit, bearing_damping, _add_span_damping(mbs, case, options, beam, modes),
+        structural, bearing_damping, _add_span_damping(mbs, case, options, beam, modes),
     )
 
 
@@ -222,27 +223,6 @@ def stiffness_damping_factor(case, options) -> float:
     """beta [s] of stiffness-proportional damping: zeta = beta omega / 2 at the reference frequency."""
     omega_ref = options.damping.structural_frequency_per_rev * case.rotor.omega_rad_s
     return 2.0 * options.damping.structural_ratio / omega_ref if omega_ref > 0.0 else 0.0
-
-
-def _add_element_dampers(mbs, beam: BeamHandles, beta: float):
-    """Rotational dampers in parallel with every element (torsion, flap and lag bending).
-
-    Zero stiffness; damping beta * (GJ, EI_flap, EI_lag) / L on the relative angular velocity of
-    the element's end nodes, in the first node's section frame. Returned with their damping per
-    unit beta so that the march can change beta (settling) and restore it.
-    """
-    dampers, unit = [], []
-    for i, (section, length) in enumerate(zip(beam.geometry.element_sections, beam.geometry.element_lengths_m)):
-        per_beta = np.diag([0.0, 0.0, 0.0, section.GJ_Nm2 / length, section.EI_flap_Nm2 / length, section.EI_lag_Nm2 / length])
-        m0 = mbs.AddMarker(eii.MarkerNodeRigid(nodeNumber=beam.nodes[i]))
-        m1 = mbs.AddMarker(eii.MarkerNodeRigid(nodeNumber=beam.nodes[i + 1]))
-        dampers.append(
-            mbs.AddObject(
-                eii.ObjectConnectorRigidBodySpringDamper(markerNumbers=[m0, m1], stiffness=np.zeros((6, 6)), damping=beta * per_beta)
-            )
-        )
-        unit.append(per_beta)
-    return tuple(dampers), tuple(unit)
 
 
 def centrifugal_stretch(geometry, omega: float) -> np.ndarray:
