@@ -12,7 +12,7 @@ reference march, and the cost of a revolution; prints, never asserts.
    at fixed controls and settling damping (median of 7). Target 0.25 s/rev.
 3. Each flight (8534, 9017), the march and Newton-Picard (revolutions, wall time) against a
    reference march at periodicity tolerance 1e-6 (at most 200 revolutions) trimmed to 1e-3 deg,
-   at the method's own spectral radius (0.8 for the march, 0.6 for Newton-Picard):
+   at the spectral radius both integrate with (0.8):
    the largest peak-to-peak difference of every output, % of its group's largest peak to peak,
    and the largest harmonic (0-10) difference, of the group scale. Targets: at most 10
    revolutions, 0.1 % and 1e-3.
@@ -176,11 +176,10 @@ def reference_march(case, spectral_radius: float):
 
 def flights(skip_reference: bool) -> None:
     from rotor_exudyn.flight import FlightSettings
-    from rotor_exudyn.flight.newton_picard import SPECTRAL_RADIUS
     from rotor_exudyn.multibody.formulation import MultibodySolverSettings
     from rotor_exudyn.run import run_flight
 
-    radius = {"march": MultibodySolverSettings().spectral_radius, "newton-picard": SPECTRAL_RADIUS}
+    radius = MultibodySolverSettings().spectral_radius   # the march's and Newton-Picard's
     for counter in ("c8534", "c9017"):
         case = DATA / counter / "case.toml"
         for method in ("march", "newton-picard"):
@@ -191,9 +190,9 @@ def flights(skip_reference: bool) -> None:
                     f"{time.perf_counter() - start:.1f} s in all ({solution.wall_s:.1f} s marching), "
                     f"estimated remaining error {solution.estimated_error:.1e}")
             if not skip_reference:
-                reference = reference_march(case, radius[method])
+                reference = reference_march(case, radius)
                 pp, h = errors(solution.loads[0], reference.loads[0])
-                line += (f"; reference (spectral radius {radius[method]}) {reference.revolutions} revolutions "
+                line += (f"; reference (spectral radius {radius}) {reference.revolutions} revolutions "
                          f"({reference.wall_s:.0f} s): peak to peak within {100 * pp:.3f} % of the group's largest, "
                          f"harmonics within {h:.1e}")
             print(line + "   targets 10 revolutions, 0.1 %, 1e-3")

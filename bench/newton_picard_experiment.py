@@ -27,7 +27,7 @@ from bench_periodic import errors, reference_march
 from rotor_exudyn.airloads.files import load_flight_case
 from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
 from rotor_exudyn.flight import FlightSettings
-from rotor_exudyn.flight.newton_picard import SPECTRAL_RADIUS, BladeCorrector, NewtonPicard
+from rotor_exudyn.flight.newton_picard import BladeCorrector, NewtonPicard
 from rotor_exudyn.flight.periodicity import PeriodicityMonitor
 from rotor_exudyn.flight.section_loads import damper_force, flight_airloads
 from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
@@ -36,6 +36,7 @@ from rotor_exudyn.multibody.formulation import MultibodySolverSettings
 from rotor_exudyn.run import build_formulation
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "uh60a"
+MARCH_SPECTRAL_RADIUS = MultibodySolverSettings().spectral_radius
 
 
 class BroydenCorrector(BladeCorrector):
@@ -141,15 +142,15 @@ def reference_loads(counter: str, spectral_radius: float, path: Path | None):
 
 def single_blade(counter: str, reference_path: Path | None):
     """(flight's trim target, reference loads, settings, the modal FEM's map, the multibody blade at
-    the corrections' spectral radius) for one of the bundled flights."""
+    the march's spectral radius) for one of the bundled flights."""
     rotor, flight = load_case(DATA / "blade.toml"), load_flight_case(DATA / f"c{counter}" / "case.toml")
     target = TrimTarget.from_controls(flight.spec.controls)
-    reference = reference_loads(counter, SPECTRAL_RADIUS, reference_path)
+    reference = reference_loads(counter, MARCH_SPECTRAL_RADIUS, reference_path)
     settings = FlightSettings(progress=False)
     fem = FemFormulation(rotor, FemInputs(airloads=flight_airloads(flight), damper_force_N=damper_force(flight)),
                          flight.spec.damping, settings, FemSolverSettings(modes=10))
     blade = build_formulation("multibody", rotor, flight, settings, 1,
-                              multibody_solver=MultibodySolverSettings(spectral_radius=SPECTRAL_RADIUS))
+                              multibody_solver=MultibodySolverSettings(spectral_radius=MARCH_SPECTRAL_RADIUS))
     return target, reference, settings, fem.revolution_map(target), blade
 
 
@@ -206,8 +207,8 @@ def main(argv=None) -> None:
                         help="start the trim from the modal FEM's trimmed control angles")
     parser.add_argument("--secant", action="store_true", help="re-estimate each slow multiplier from the blade's revolutions")
     parser.add_argument("--write-above", type=float, default=0.0, help="write only corrections larger than this")
-    parser.add_argument("--spectral-radius", type=float, default=SPECTRAL_RADIUS,
-                        help=f"generalized-alpha rho_infinity of the blade and of the reference [{SPECTRAL_RADIUS}]")
+    parser.add_argument("--spectral-radius", type=float, default=MARCH_SPECTRAL_RADIUS,
+                        help=f"generalized-alpha rho_infinity of the blade and of the reference [{MARCH_SPECTRAL_RADIUS}]")
     parser.add_argument("--newton-tolerance", type=float, default=MultibodySolverSettings.newton_relative_tolerance,
                         help="Exudyn's relative Newton tolerance of the blade (the reference keeps the default) "
                              f"[{MultibodySolverSettings.newton_relative_tolerance:g}]")

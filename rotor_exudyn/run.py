@@ -23,9 +23,8 @@ from rotor_exudyn.flight import (
     flight_airloads, solve_flight,
 )
 from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
-from rotor_exudyn.flight.rotor_newton_picard import START_SPECTRAL_RADIUS, RotorNewtonPicard
-from rotor_exudyn.flight.newton_picard import (LINEARISED_REVOLUTION, SPECTRAL_RADIUS, SWASHPLATE_SPECTRAL_RADIUS, NewtonPicard,
-                                               follower_steps)
+from rotor_exudyn.flight.rotor_newton_picard import RotorNewtonPicard
+from rotor_exudyn.flight.newton_picard import LINEARISED_REVOLUTION, NewtonPicard, follower_steps
 from rotor_exudyn.inputs import CaseError, RotorCase, load_case
 from rotor_exudyn.multibody.formulation import MultibodyFormulation, MultibodySolverSettings
 from rotor_exudyn.analysis.servo_loads import SERVOS, ServoLoads, write_servo_loads
@@ -163,7 +162,8 @@ def build_formulation(name: str, rotor_case: RotorCase, flight: FlightCase, sett
                       swashplate: SwashplateCoupling | None = None, multibody_solver: MultibodySolverSettings | None = None):
     """The named formulation's model of ``rotor_case`` driven by ``flight``'s inputs.
 
-    ``multibody_solver`` None: Exudyn's settings of the periodic method (``settings.periodic_method``).
+    ``multibody_solver`` None: Exudyn's default settings (``MultibodySolverSettings``), with which the
+    march and Newton-Picard alike integrate.
     """
     if name not in FORMULATIONS:
         raise ValueError(f"unknown formulation {name!r}: one of {', '.join(FORMULATIONS)}")
@@ -188,12 +188,7 @@ def _build(name: str, rotor_case: RotorCase, flight: FlightCase, settings: Fligh
     model = build_rotor(rotor_case, MultibodyOptions(damping=flight.spec.damping), blades=blades, swashplate=swashplate)
     control = PitchLinkControl() if swashplate is None else ServoControl()
     inputs = BladeInputs(control=control, damper_force_N=damper_force(flight), airloads=flight_airloads(flight))
-    if multibody_solver is None:
-        corrected = settings.periodic_method == "newton-picard"
-        # On the plate Newton-Picard starts at its own radius and ends at the march's.
-        radius = SPECTRAL_RADIUS if swashplate is None else START_SPECTRAL_RADIUS
-        multibody_solver = MultibodySolverSettings(spectral_radius=radius) if corrected else MultibodySolverSettings()
-    return MultibodyFormulation(model, inputs, settings, multibody_solver)
+    return MultibodyFormulation(model, inputs, settings, multibody_solver or MultibodySolverSettings())
 
 
 class NoModalMap(CaseError):
@@ -229,7 +224,7 @@ def newton_picard(model: MultibodyFormulation, rotor_case: RotorCase, flight: Fl
     # A single blade takes its own map from its third corrected revolution; the rotor on the plate
     # the whole rotor's, lead, followers and plate, from its second.
     if plate is not None:
-        return RotorNewtonPicard(model, revolution_map, final_spectral_radius=SWASHPLATE_SPECTRAL_RADIUS)
+        return RotorNewtonPicard(model, revolution_map)
     return NewtonPicard(model, revolution_map, linearised_revolution=LINEARISED_REVOLUTION)
 
 

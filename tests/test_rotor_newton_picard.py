@@ -1,6 +1,5 @@
 """Newton-Picard for the rotor on the swashplate (``rotor_exudyn.flight.rotor_newton_picard``):
-the correction's algebra, the plate's state written with the link bases it carries, and the
-generalized-alpha parameters set in place."""
+the correction's algebra and the plate's state written with the link bases it carries."""
 from __future__ import annotations
 
 import numpy as np
@@ -12,7 +11,6 @@ from rotor_exudyn import swashplate as sp
 from rotor_exudyn.airloads import load_flight_case
 from rotor_exudyn.flight.rotor_newton_picard import written_fixed_point
 from rotor_exudyn.inputs import load_case
-from rotor_exudyn.multibody.formulation import generalized_alpha
 from rotor_exudyn.multibody.rotor import MultibodyOptions, build_rotor
 from rotor_exudyn.multibody.swashplate import SwashplateCoupling, read_plate_state, write_plate_state
 
@@ -41,27 +39,6 @@ def test_the_written_correction_makes_a_linear_rotor_periodic_in_one_revolution(
 
     assert next_change(R) < 1e-12
     assert next_change(np.eye(n)) > 0.15          # the round trip ignored: not a fixed point
-
-
-@pytest.mark.parametrize("rho", [0.0, 0.3, 0.6, 0.8, 1.0])
-def test_generalized_alpha_parameters_are_exudyns_own(rho):
-    """The four parameters set in place when the rotor on the plate changes its spectral radius
-    are those Exudyn derives from ``generalizedAlpha.spectralRadius`` (to round-off)."""
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    node = mbs.AddNode(eii.NodePoint())
-    mbs.AddObject(eii.MassPoint(nodeNumber=node, mass=1.0))
-    mbs.Assemble()
-    settings = exu.SimulationSettings()
-    settings.timeIntegration.generalizedAlpha.spectralRadius = rho
-    settings.timeIntegration.verboseMode = 0
-    settings.solution.file.write = False
-    solver = exu.MainSolverImplicitSecondOrder()
-    solver.InitializeSolver(mbs, settings)
-    np.testing.assert_allclose(generalized_alpha(rho), [solver.alphaM, solver.alphaF, solver.newmarkBeta, solver.newmarkGamma],
-                               rtol=0, atol=1e-14)
-    with pytest.raises(ValueError):
-        generalized_alpha(1.2)
 
 
 def test_the_plate_written_carries_the_link_bases_with_it():

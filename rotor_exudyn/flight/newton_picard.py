@@ -19,7 +19,10 @@ the trim steps the controls on the root pitch *predicted* for z* (the measured p
 transient revolution is not the periodic one), the fixed point moves by (I - A)^-1 B times that
 control step, and the difference between the fixed point and the present state is written into the
 blade (``multibody.state``). Before, ``SETTLING_REVOLUTIONS`` revolutions with the settling damping
-take down the start-up, which is too large for a linear map.
+take down the start-up, which is too large for a linear map. The corrected revolutions are
+integrated as the march's (generalized-alpha at spectral radius 0.8), so the periodic state is the
+march's; the ring at the swept tip that each correction starts is damped by the structural damping
+of the elements' extension (``multibody.structural_damping``).
 
 A single blade replaces the FEM's map by its own from its ``LINEARISED_REVOLUTION``-th corrected
 revolution on: that revolution carries the tangent of Exudyn's integration along for the 24 modal
@@ -65,18 +68,6 @@ SLOW_MULTIPLIER = 0.5
 # Revolutions of settling damping before the first correction (measured on 8534: 1 or 2 leave
 # 4e-3 of the harmonics after 13 revolutions, 3 leaves 1.6e-3).
 SETTLING_REVOLUTIONS = 3
-# The blade's generalized-alpha spectral radius under corrections (the march uses 0.8). Every
-# correction rings a 37/rev axial-chordwise mode at the swept tip that only the integrator damps
-# (the element dampers act on torsion and bending): at 0.8 it held the 9017 tip chord moment's
-# peak to peak 0.38 % off after 12 revolutions, at 0.6 0.08 %. The periodic answer itself moves
-# by 0.11-0.12 % of the peak to peak and 6.7-8.7e-4 of the harmonics between the two radii (each
-# against a reference march at its own), inside the 1 deg time step's error (3.1e-3).
-SPECTRAL_RADIUS = 0.6
-# The rotor on the swashplate keeps the march's 0.8: there 0.6 moved the periodic state more than
-# the ring costs (the ring leaves blade 1's peak to peak 0.15-0.18 % off). Against marches of 74-97
-# revolutions at 0.8 (counters 9017 / 8534, 75 kg): at 0.6 the servo loads' peak to peak was
-# 0.8 / 1.1 % off and blade 1's harmonics 1.0e-3 / 4.2e-3; at 0.8 0.25 / 0.5 % and 3.0e-4 / 2.1e-3.
-SWASHPLATE_SPECTRAL_RADIUS = 0.8
 # The nominal revolution whose tangent gives a single blade its own map (the third: measured on
 # 8534 / 9017, the first stops at 10 / 9 revolutions with 9017 0.65 % off the reference in peak to
 # peak, the second at 9 / 9 with 9017 0.25 % off, the third at 10 / 10 within 0.055 % and 3.1e-4).

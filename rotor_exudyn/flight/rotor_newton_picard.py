@@ -31,11 +31,9 @@ R = I this is (I - A)^-1 A r, the form the single blade uses). The fixed point l
 (written) from the revolution's start, and each follower takes the lead's recorded state plus
 P_k times that, plus the FEM's passing control map times the control step.
 
-Integration: the first corrected revolutions run at generalized-alpha spectral radius 0.6, which
-damps the 37/rev swept-tip ring each correction starts; from the corrected revolution
-``FINAL_RADIUS_FROM`` on at 0.8, the march's (whose periodic state differs from 0.6's by 7e-3 of
-the servo loads' largest oscillatory harmonic, measured). Before the map is linearised the lead
-is corrected with the modal FEM's map.
+Before the map is linearised the lead is corrected with the modal FEM's map. Every revolution is
+integrated as the march's (generalized-alpha at spectral radius 0.8), so the periodic state is the
+march's.
 """
 from __future__ import annotations
 
@@ -54,12 +52,6 @@ from rotor_exudyn.multibody.tangent_share import TangentShare
 # 75 kg: along the first, 12 / 11 revolutions to periodic; along the second, 11 / 10. Linearised
 # again three revolutions later, the map's multipliers agree to 3 digits.
 LINEARISED_REVOLUTION = 2
-# Corrected revolutions before this one run at ``START_SPECTRAL_RADIUS``, from it on at the
-# march's. Measured (9017 / 8534, 75 kg): from the 4th, 11 / 10 revolutions; from the 5th,
-# 11 / 11; from the 6th, 12 / 11. At 0.8 throughout, 11 / 10 as well, but the 37/rev ring then
-# holds blade 1's peak to peak 0.45 / 0.28 % off the reference at the stop (0.11 / 0.14 % now).
-FINAL_RADIUS_FROM = 4
-START_SPECTRAL_RADIUS = 0.6
 # The plate's state written per unit unknown when differencing [m or rad; rates times Omega].
 PLATE_WRITE_STEP = 1e-6
 # Before the rotor's map is adopted, the modal FEM's corrects all 24 of the lead's modal directions
@@ -81,14 +73,13 @@ def written_fixed_point(monodromy: np.ndarray, round_trip: np.ndarray, change: n
 class RotorNewtonPicard(NewtonPicard):
     """Newton-Picard on the rotor on the swashplate with its own linearised map (module doc)."""
 
-    def __init__(self, formulation, revolution_map: RevolutionMap, final_spectral_radius: float,
-                 linearised_revolution: int = LINEARISED_REVOLUTION):
+    def __init__(self, formulation, revolution_map: RevolutionMap, linearised_revolution: int = LINEARISED_REVOLUTION):
         super().__init__(formulation, revolution_map, slow_multiplier=FEM_SLOW_MULTIPLIER)
         model = formulation.model
         if model.swashplate is None or self.followers is None:
             raise ValueError("the rotor's own map is for blades on the swashplate; a single blade has its own (NewtonPicard)")
         self._model, self._plate = model, model.swashplate
-        self._rotor_revolution, self._final_radius = linearised_revolution, final_spectral_radius
+        self._rotor_revolution = linearised_revolution
         self._n = revolution_map.monodromy.shape[0]
         self._map: np.ndarray | None = None
         self._round_trip: np.ndarray | None = None
@@ -102,8 +93,6 @@ class RotorNewtonPicard(NewtonPicard):
     # --- the revolution's hooks ------------------------------------------------------------
 
     def begin_revolution(self):
-        if self._corrected + 1 == FINAL_RADIUS_FROM:
-            self._formulation.set_spectral_radius(self._final_radius)
         hook = super().begin_revolution()
         self._plate_start = self._plate_state()
         if self._corrected != self._rotor_revolution:

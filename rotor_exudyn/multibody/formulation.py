@@ -163,15 +163,6 @@ class MultibodyFormulation:
         solver.it.currentTime = t
         data.SetTime(t, current)
 
-    def set_spectral_radius(self, spectral_radius: float) -> None:
-        """Go on with generalized-alpha at ``spectral_radius`` from the next step: the solver's
-        four parameters are set in place (``generalized_alpha``), the march goes on from its
-        present state and algorithmic accelerations, as after a correction."""
-        solver = self._solver
-        solver.alphaM, solver.alphaF, solver.newmarkBeta, solver.newmarkGamma = generalized_alpha(spectral_radius)
-        solver.spectralRadius = spectral_radius
-        self._simulation.timeIntegration.generalizedAlpha.spectralRadius = spectral_radius
-
     @property
     def threads_used(self) -> int:
         """The threads Exudyn's solver ran with (``FlightSettings.threads``, once it has run)."""
@@ -258,17 +249,6 @@ def _set_damping(model: RotorModel, settling_ratio: float | None) -> None:
     model.set_span_damping(settling_ratio or 0.0)
     for blade in model.blades:
         blade.structural_dampers.set_beta(mbs, beta)
-
-
-def generalized_alpha(spectral_radius: float) -> tuple[float, float, float, float]:
-    """(alpha_m, alpha_f, beta, gamma) of Exudyn's generalized-alpha at spectral radius rho
-    (Chung and Hulbert's choice in Arnold and Bruls' form, as Exudyn sets them from
-    ``generalizedAlpha.spectralRadius``: the same four numbers at 0, 0.3, 0.6, 0.8 and 1, tested)."""
-    rho = spectral_radius
-    if not 0.0 <= rho <= 1.0:
-        raise ValueError(f"the spectral radius must lie in [0, 1], got {rho!r}")
-    alpha_m, alpha_f = (2.0 * rho - 1.0) / (rho + 1.0), rho / (rho + 1.0)
-    return alpha_m, alpha_f, 0.25 * (1.0 - alpha_m + alpha_f) ** 2, 0.5 - alpha_m + alpha_f
 
 
 def _simulation_settings(settings: FlightSettings, solver: MultibodySolverSettings, period: float, h: float) -> exu.SimulationSettings:
