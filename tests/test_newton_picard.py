@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import exudyn as exu
 
 from rotor_exudyn.analysis.harmonics import harmonics
 from rotor_exudyn.flight import FlightSettings, TrimTarget, solve_flight
@@ -78,8 +79,10 @@ def test_a_written_rotation_is_read_back_and_stretches_no_element(uh60a):
 
 def test_a_follower_blade_takes_the_lead_blades_state_at_its_azimuth(uh60a):
     """Four UH-60A blades after a revolution: blade 1's states (its rotating frame) written into
-    blade 3 are read back from blade 3's frame to round-off; the followers are written only once
-    the lead has passed every follower's azimuth."""
+    blade 3 are read back from blade 3's frame to round-off, the rotations to the norm error of the
+    lead's Euler parameters, which Newton leaves at the end of the step (the write stores unit
+    ones; 6e-12 measured after this settling revolution, whose extension dampers are stiff); the
+    followers are written only once the lead has passed every follower's azimuth."""
     rotor, flight = uh60a
     rotor_model = build_formulation("multibody", rotor, flight, FlightSettings(progress=False), 4)
     model = rotor_model.model
@@ -97,9 +100,18 @@ def test_a_follower_blade_takes_the_lead_blades_state_at_its_azimuth(uh60a):
     state = read_node_states(model.mbs, model.hub_node, lead.beam.nodes, lead.azimuth_offset_rad)
     write_node_states(model.mbs, model.hub_node, third.beam.nodes, state, third.azimuth_offset_rad)
     copy = read_node_states(model.mbs, model.hub_node, third.beam.nodes, third.azimuth_offset_rad)
+    norm_error = max(abs(np.linalg.norm(p) - 1.0) for p in _euler_parameters(model.mbs, lead.beam.nodes))
     for field in ("positions_m", "rotations", "velocities_m_s", "angular_velocities_rad_s"):
         scale = np.abs(getattr(state, field)).max()
-        np.testing.assert_allclose(getattr(copy, field), getattr(state, field), rtol=0, atol=1e-13 * scale, err_msg=field)
+        # A rotation matrix of parameters of norm 1 + e is off the unit one's by up to 2 e.
+        tolerance = 1e-13 * scale + (2.0 * norm_error if field == "rotations" else 0.0)
+        np.testing.assert_allclose(getattr(copy, field), getattr(state, field), rtol=0, atol=tolerance, err_msg=field)
+
+
+def _euler_parameters(mbs, nodes) -> list[np.ndarray]:
+    q = np.asarray(mbs.systemData.GetODE2Coordinates(exu.ConfigurationType.Current))
+    return [np.asarray(mbs.GetNodeParameter(n, "referenceCoordinates"))[3:] + q[mbs.GetNodeODE2Index(n) + 3:mbs.GetNodeODE2Index(n) + 7]
+            for n in nodes]
 
 
 @pytest.mark.parametrize("start_deg", [0.0, 90.0])
@@ -147,11 +159,11 @@ def test_newton_picard_reaches_the_marchs_periodic_state_in_at_most_10_revolutio
     """Counter 9017: the corrected march, with the blade's own map from its third corrected
     revolution, converges in at most 10 revolutions (10 measured; the march: 26), trimmed to 2e-4
     deg (every revolution steps the controls on the predicted periodic pitch), and one more
-    revolution without a correction changes it by less than the periodicity tolerance. Its loads
-    agree with the march's to 2.5e-3 of each group's scale: the march's own error against a
-    reference trimmed to 1e-3 deg is 8.9e-4 (trimmed to 0.01 deg), Newton-Picard's 1.9e-4, and its
-    spectral radius of 0.6 moves the periodic state by 7e-4 (docs/periodic_solution.md). The
-    linearised revolution is shared with a forked copy of the process, as ``run`` does on two cores."""
+    revolution without a correction changes it by less than the periodicity tolerance (6.4e-5
+    measured). Both integrate alike, so its loads agree with the march's to the march's own
+    remaining transient, whose estimate is 2.6e-3 (an overstatement of 2-5 times): measured 9.3e-4
+    of the group scale (chord), bound 2e-3. The linearised revolution is shared with a forked copy
+    of the process, as ``run`` does on two cores."""
     rotor, flight = uh60a
     target = TrimTarget.from_controls(flight.spec.controls)
     settings = FlightSettings(progress=False, periodic_method="newton-picard", processes=2)
@@ -171,4 +183,4 @@ def test_newton_picard_reaches_the_marchs_periodic_state_in_at_most_10_revolutio
         rows = [i for i, g in enumerate(groups) if g == group]
         coefficients = [np.array([harmonics(loads.monitored()[i], 10).complex for i in rows]) for loads in (ours, theirs)]
         scale = max(np.abs(coefficients[1]).max(), ZERO_SCALE[group])
-        assert np.abs(coefficients[0] - coefficients[1]).max() / scale < 2.5e-3, group
+        assert np.abs(coefficients[0] - coefficients[1]).max() / scale < 2e-3, group

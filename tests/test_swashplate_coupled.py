@@ -227,28 +227,27 @@ def _servo_harmonics(run):
 def test_newton_picard_on_the_plate_converges_with_identical_blades_to_the_marchs_loads(newton_picard_run, periodic_run):
     """Newton-Picard on the rotor on the plate: periodic after 11 revolutions, servo loads included
     (the march: 35; with the modal FEM's map alone, 15). Against a march of 97 revolutions trimmed
-    to 1e-3 deg, the march's harmonics of blade 1 are within 4.8e-4 of the group scale and its servo
-    loads' within 1.6e-3 of their largest oscillatory one; Newton-Picard's within 1.2e-4 and 9.6e-4
-    (docs/periodic_solution.md)."""
+    to 1e-3 deg, Newton-Picard's harmonics of blade 1 are within 5.2e-5 of the group scale and its
+    servo loads' within 7.9e-4 of their largest oscillatory one (docs/periodic_solution.md)."""
     from rotor_exudyn.flight.periodicity import complex_harmonics, periodic_change
 
     run, march = newton_picard_run, periodic_run
     assert run.solution.converged and run.solution.revolutions <= 11
     assert run.multipliers_of == "rotor on the plate (linearised)"
     harmonics, four, other = _servo_harmonics(run)
-    # Measured 9.6e-4 (the march 1.5e-3): the followers are set to blade 1's states every
+    # Measured 8.0e-4 (the march 1.5e-3): the followers are set to blade 1's states every
     # revolution, so the blades differ by less than half the servo loads' change the stopping test
     # allows in a revolution (2e-3 of their largest oscillatory harmonic).
     assert other < 1e-3 * four
     ours, theirs = run.solution.loads[0], march.solution.loads[0]
     difference = periodic_change([complex_harmonics(r, 10) for r in theirs.monitored()],
                                  [complex_harmonics(r, 10) for r in ours.monitored()], theirs.signal_groups())
-    # Measured 4.2e-4: the march is within 4.8e-4 of the long march, Newton-Picard within 1.2e-4.
+    # Measured 4.4e-4: the march's own remaining transient (Newton-Picard is within 5.2e-5 of the
+    # long march).
     assert difference < 1e-3, difference
-    # The 4/rev servo loads, the plate's sum of four blades: 333.4 / 35.3 / 181.6 N against the
-    # march's 333.2 / 35.2 / 181.8 N (forward / lateral / aft; 8.4e-4 of the largest apart) and the
-    # long march's 333.4 / 35.3 / 181.8 N: the march's own remaining transient, 7.5e-4 of the
-    # largest, is most of it.
+    # The 4/rev servo loads, the plate's sum of four blades: 333.5 / 35.4 / 181.7 N against the
+    # march's 333.2 / 35.2 / 181.8 N (forward / lateral / aft; 8.9e-4 of the largest apart) and the
+    # long march's 333.4 / 35.3 / 181.8 N: the march's own remaining transient is most of it.
     march_harmonics, march_four, _ = _servo_harmonics(march)
     for name, h in harmonics.items():
         assert abs(h.amplitude[4] - march_harmonics[name].amplitude[4]) < 1e-3 * march_four, name

@@ -15,10 +15,13 @@ from rotor_exudyn.multibody.swashplate import SwashplateCoupling
 
 DATA = sp.DEFAULT_PARAMETERS.parent
 # Round-off bounds, each about four times the largest of five runs' difference after one
-# revolution, of the output's largest value: flap 1.7e-11, chord 1.2e-10, torsion 1.1e-11,
-# pitch link 8.2e-13 (measured).
-BLADE_BOUNDS = {"flap_moment_Nm": 7e-11, "chord_moment_Nm": 5e-10, "torsion_Nm": 5e-11, "pitch_link_N": 3.5e-12}
-SERVO_BOUND = 1e-13    # the largest of five: 2.5e-14
+# revolution, of the output's largest value: flap 2.1e-11, chord 1.5e-10, torsion 4.3e-10, pitch
+# link 4.8e-10 (measured). Torsion, pitch link and servo loads carry the most: in this settling
+# revolution the elements' extension dampers (the settling's 90 % of critical at 5/rev) dominate
+# the residual that Newton scales its tolerance by, so it stops after two iterations, and the
+# reordered sums move the iterate it stops at (one Jacobian per step).
+BLADE_BOUNDS = {"flap_moment_Nm": 8.5e-11, "chord_moment_Nm": 6e-10, "torsion_Nm": 1.7e-9, "pitch_link_N": 2e-9}
+SERVO_BOUND = 4.5e-11    # the largest of five: 1.1e-11
 
 
 def first_revolution(threads: int):
