@@ -40,17 +40,20 @@ def seconds_per_revolution(name: str, revolutions: int = 7) -> tuple[float, floa
     return time_revolutions(model, model.initial_controls(target), revolutions)
 
 
-def time_revolutions(model, controls, revolutions: int) -> tuple[float, float, float, float]:
-    """Two untimed revolutions, then ``revolutions`` timed ones under the settling damping:
-    (median, min, max) [s] and the Newton iterations per step."""
+def time_revolutions(model, controls, revolutions: int, timed_settling: float | None = 0.9) -> tuple[float, float, float, float]:
+    """Two untimed revolutions under the settling damping, then ``revolutions`` timed ones under
+    ``timed_settling`` (None: the rotor's own damping): (median, min, max) [s] and the Newton
+    iterations per step of the timed ones."""
     for _ in range(2):
         model.advance_revolution(controls, 0.9)
+    before = model.newton_iterations_per_step
     times = []
     for _ in range(revolutions):
         start = time.perf_counter()
-        model.advance_revolution(controls, 0.9)
+        model.advance_revolution(controls, timed_settling)
         times.append(time.perf_counter() - start)
-    return float(np.median(times)), min(times), max(times), model.newton_iterations_per_step
+    timed_iterations = (model.newton_iterations_per_step * (revolutions + 2) - before * 2) / revolutions
+    return float(np.median(times)), min(times), max(times), timed_iterations
 
 
 def harmonic_balance_seconds(repeats: int = 5) -> tuple[float, int]:

@@ -1,7 +1,8 @@
 """Cost of a revolution of the multibody rotor with and without the swashplate; prints, never asserts.
 
-Counter 9017 airloads and damper force, fixed controls and settling damping, 1 deg steps; the
-median of 5 timed revolutions after 2 untimed ones, for
+Counter 9017 airloads and damper force, fixed controls, 1 deg steps; the median of 5 timed
+revolutions at the rotor's own damping (as Newton-Picard's revolutions run) after 2 untimed ones
+under the settling damping, for
 1. one blade on prescribed pitch-link heights (the single-blade flight run),
 2. four blades on prescribed pitch-link heights,
 3. four blades on the 75 kg swashplate (``run --swashplate``), with 1 and with 2 threads
@@ -47,7 +48,7 @@ def seconds_per_revolution(blades: int, swashplate: bool, threads: int = 1, revo
     from bench_fem_flight import time_revolutions   # the same timing as the FEM's
 
     model, target = formulation(blades, swashplate, threads)
-    timing = time_revolutions(model, model.initial_controls(target), revolutions)
+    timing = time_revolutions(model, model.initial_controls(target), revolutions, timed_settling=None)
     model.close()
     return timing
 

@@ -69,8 +69,9 @@ SLOW_MULTIPLIER = 0.5
 # 4e-3 of the harmonics after 13 revolutions, 3 leaves 1.6e-3).
 SETTLING_REVOLUTIONS = 3
 # The nominal revolution whose tangent gives a single blade its own map (the third: measured on
-# 8534 / 9017, the first stops at 10 / 9 revolutions with 9017 0.65 % off the reference in peak to
-# peak, the second at 9 / 9 with 9017 0.25 % off, the third at 10 / 10 within 0.055 % and 3.1e-4).
+# 8534 / 9017 against reference marches, along the second it stops at 9 / 9 revolutions with 9017
+# 0.23 % off in peak to peak and 6.9e-4 in the harmonics, along the third at 10 / 10 within 0.039 %
+# and 2.6e-4; the first, before the extension dampers, at 10 / 9 with 9017 0.65 % off).
 LINEARISED_REVOLUTION = 3
 # The largest nodal DOF of a modal change differenced on the write [m or rad] (rates: times Omega).
 WRITE_STEP = 1e-6
