@@ -13,7 +13,7 @@ start state, and the base revolution does the same, so that the differences are 
 perturbations alone. Newton's tolerance is tightened to ``--newton-tolerance`` for them: at the
 march's 1e-5 the differences are noise (multipliers of 5.8 measured).
 
-    .venv/bin/python bench/identified_map_experiment.py 8534 --reference /tmp/ref_rho0.6_8534.pkl
+    .venv/bin/python bench/identified_map_experiment.py 8534 --reference /tmp/ref_8534.pkl
 """
 from __future__ import annotations
 

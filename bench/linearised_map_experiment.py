@@ -3,7 +3,7 @@ k-th corrected revolution (``--linearised-revolution``; the pipeline uses
 ``flight.newton_picard.LINEARISED_REVOLUTION``), revolution by revolution against a reference
 march (docs/periodic_solution.md, "The blade's own map, linearised").
 
-    .venv/bin/python bench/linearised_map_experiment.py 8534 --reference /tmp/ref_rho0.6_8534.pkl
+    .venv/bin/python bench/linearised_map_experiment.py 8534 --reference /tmp/ref_8534.pkl
 """
 from __future__ import annotations
 
