@@ -121,7 +121,8 @@ def test_every_strain_is_damped_with_zeta_beta_omega_over_two(direction):
     # C = beta K: the mode decays with beta omega / 2 at its own (discrete) frequency. The
     # trapezoidal rule's relative error in the decay at 100 steps a period is (omega h)^2 / 12 =
     # 3.3e-4; measured -2.6e-4 (extension), -3.3e-4 (torsion), -7.2e-4 (flap, whose strain energy
-    # is partly in the undamped shear). Without the axial dampers the extension decays not at all.
+    # is partly in the undamped shear: -1.5e-3 with a third of the shear stiffness, -4.7e-4 at 200
+    # steps a period). Without the axial dampers the extension decays not at all.
     zeta, omega, beta = _free_decay(direction, ZETA)
     assert zeta == pytest.approx(0.5 * beta * omega, rel=1.5e-3)
 
