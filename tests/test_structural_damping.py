@@ -52,7 +52,7 @@ def _first_mode(direction: str, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, 
     slope = k * (np.sinh(k * x) + np.sin(k * x) - s * (np.cosh(k * x) - np.cos(k * x)))
     scale = 1e-3 / shape[-1]
     displacement[:, 2], rotation[:, 1] = scale * shape, -scale * slope
-    return displacement, rotation, (k * L) ** 2 / L**2 * np.sqrt(SECTION.EI_flap_Nm2 / SECTION.mass_kg_per_m)
+    return displacement, rotation, k**2 * np.sqrt(SECTION.EI_flap_Nm2 / SECTION.mass_kg_per_m)
 
 
 def _free_decay(direction: str, zeta_at_mode: float) -> tuple[float, float, float]:

@@ -142,10 +142,10 @@ def periodic_method(choice: str, formulation: str) -> str:
     """The periodic method of ``--periodic choice``. auto: Newton-Picard for the multibody
     formulation, the march for the FEM formulations, which have no corrections. Measured
     (docs/periodic_solution.md): a single UH-60A blade periodic after 10 revolutions against the
-    march's 26-30, within 0.055 % in peak to peak of a reference march at periodicity tolerance
-    1e-6 (the march 0.083 %); the four blades on the 75 kg plate after 11 (counter 9017) and 10
-    (8534) against the march's 35 and 33, in 24 against 39 s on counter 9017, and 11-14 at the
-    other plate masses (0, 50, 85 kg)."""
+    march's 26-30, within 0.039 % in peak to peak of a reference march at periodicity tolerance
+    1e-6; the four blades on the 75 kg plate after 11 (counter 9017) and 10 (8534) against the
+    march's 35 and 33, in 24 against 39 s on counter 9017, and 11-12 at the other plate masses
+    (0, 50, 85 kg)."""
     if choice != "auto":
         return choice
     return "newton-picard" if formulation == "multibody" else "march"

@@ -168,10 +168,6 @@ class MultibodyFormulation:
         """The threads Exudyn's solver ran with (``FlightSettings.threads``, once it has run)."""
         return int(self._solver.output.numberOfThreadsUsed)
 
-    @property
-    def spectral_radius(self) -> float:
-        return float(self._simulation.timeIntegration.generalizedAlpha.spectralRadius)
-
     def carry_tangent(self, changes: StateChanges, share: TangentShare | None = None) -> None:
         """Carry ``changes`` of the state at the start of the next revolution along it
         (``multibody.tangent``); ``take_tangent`` then returns them at its end. With ``share``
