@@ -9,7 +9,9 @@ over from one revolution to the next (measured: the same loads to 2e-12 relative
 and the settling damping. A revolution may carry changes of its start state along
 (``carry_tangent``, ``multibody.tangent``): it is then stepped one step at a time (the same steps;
 after a quarter revolution the coordinates differ from a march in one call by 1e-7 of the largest,
-measured at Newton's tolerance 1e-10).
+measured at Newton's tolerance 1e-10). A revolution may also be integrated in equal parts with a
+hook after each (``correct_within_revolutions``), where a corrector may write the state; a tangent
+is then carried along the next part only.
 
 Generalized-alpha with spectral radius 0.8 by default: without numerical dissipation the Newton
 iterations diverge after a few revolutions.
@@ -86,6 +88,7 @@ class MultibodyFormulation:
         self._tangent: StateChanges | None = None
         self._share: TangentShare | None = None
         self.shared_results: list = []
+        self._parts, self._on_part_end = 1, None
 
     # --- the Formulation protocol ----------------------------------------------------------
 
@@ -168,9 +171,17 @@ class MultibodyFormulation:
         """The threads Exudyn's solver ran with (``FlightSettings.threads``, once it has run)."""
         return int(self._solver.output.numberOfThreadsUsed)
 
+    def correct_within_revolutions(self, parts: int, on_part_end) -> None:
+        """Integrate every revolution in ``parts`` equal parts and call ``on_part_end()`` after
+        each (the state is the part's end; the hook may write it)."""
+        if parts < 1 or self.settings.steps_per_rev % parts:
+            raise ValueError(f"{self.settings.steps_per_rev} steps a revolution do not split into {parts} equal parts")
+        self._parts, self._on_part_end = parts, on_part_end
+
     def carry_tangent(self, changes: StateChanges, share: TangentShare | None = None) -> None:
-        """Carry ``changes`` of the state at the start of the next revolution along it
-        (``multibody.tangent``); ``take_tangent`` then returns them at its end. With ``share``
+        """Carry ``changes`` of the state at the start of the next revolution (or of its next
+        part, ``correct_within_revolutions``) along it (``multibody.tangent``); ``take_tangent``
+        then returns them at its end. With ``share``
         forked copies of the process carry the later columns (``multibody.tangent_share``):
         ``take_tangent`` returns this process's first share, ``shared_results`` the copies'."""
         self._tangent, self._share, self.shared_results = changes, share, []
@@ -181,15 +192,31 @@ class MultibodyFormulation:
         return self._tangent
 
     def take_tangent(self) -> StateChanges:
-        """The changes carried along the last revolution, at its end."""
+        """The changes carried along the last revolution (or part), at its end."""
         if self._tangent is None:
             raise RuntimeError("take_tangent without carry_tangent before the revolution")
         changes, self._tangent = self._tangent, None
         return changes
 
     def _solve_revolution(self, mbs) -> bool:
-        """The solver's steps from its start to its end time (a revolution) in one call; with a
-        tangent to carry, one step at a time (its columns shared with forked copies if asked)."""
+        """The solver's steps from its start to its end time (a revolution), part by part with
+        the hook after each (``correct_within_revolutions``)."""
+        if self._parts == 1:
+            return self._solve_part(mbs)
+        solver = self._solver
+        start, end = solver.it.startTime, solver.it.endTime
+        part_s = (end - start) / self._parts
+        for k in range(self._parts):
+            solver.it.startTime, solver.it.endTime = start + k * part_s, start + (k + 1) * part_s
+            if not self._solve_part(mbs):
+                return False
+            self._on_part_end()
+        solver.it.startTime, solver.it.endTime = start, end
+        return True
+
+    def _solve_part(self, mbs) -> bool:
+        """The solver's steps from its start to its end time in one call; with a tangent to carry,
+        one step at a time (its columns shared with forked copies if asked)."""
         solver = self._solver
         if self._tangent is None:
             return solver.SolveSteps(mbs, self._simulation)
@@ -201,7 +228,7 @@ class MultibodyFormulation:
         return self._tangent is not None
 
     def _carry_along(self, mbs, changes: StateChanges) -> StateChanges | None:
-        """The revolution step by step, carrying ``changes``: them at its end, or None if a step failed."""
+        """The solver's steps one by one, carrying ``changes``: them at the end, or None if a step failed."""
         solver = self._solver
         self._tangent = changes
         start, end = solver.it.startTime, solver.it.endTime
