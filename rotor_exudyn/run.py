@@ -24,7 +24,7 @@ from rotor_exudyn.flight import (
 )
 from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
 from rotor_exudyn.flight.rotor_newton_picard import RotorNewtonPicard
-from rotor_exudyn.flight.newton_picard import LINEARISED_REVOLUTION, NewtonPicard, follower_steps
+from rotor_exudyn.flight.newton_picard import LINEARISED_REVOLUTION, NewtonPicard
 from rotor_exudyn.inputs import CaseError, RotorCase, load_case
 from rotor_exudyn.multibody.formulation import MultibodyFormulation, MultibodySolverSettings
 from rotor_exudyn.analysis.servo_loads import SERVOS, ServoLoads, write_servo_loads
@@ -197,16 +197,15 @@ class NoModalMap(CaseError):
 
 def newton_picard(model: MultibodyFormulation, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings,
                   target: TrimTarget) -> NewtonPicard:
-    """The Newton-Picard corrector of a multibody rotor, with the modal FEM's one-revolution map
-    of the same blade and flight from blade 1's azimuth (the other blades follow blade 1); a single
-    blade replaces it by its own, linearised along its third corrected revolution, the rotor on the
-    swashplate by the whole rotor's, plate included, along its second (``RotorNewtonPicard``).
+    """The Newton-Picard corrector of a multibody rotor. A single blade starts from the modal
+    FEM's one-revolution map of the same blade and flight and replaces it by its own, linearised
+    along its third corrected revolution; the rotor on the swashplate corrects every blade and the
+    plate every quarter revolution with its own quarter map (``RotorNewtonPicard``), whose modal
+    coordinates are the modal FEM's.
 
     On the swashplate the FEM's root spring is the control system as the blades see it pitching
     together: the pitch link in series with the plate and servos (``collective_stiffness_share``,
-    0.67 of the link alone). With the link alone the slowest error on the plate was in the 4/rev
-    servo loads, the pattern of the blades pitching together, and Newton-Picard needed 18-25
-    revolutions instead of 15-21 (docs/periodic_solution.md).
+    0.67 of the link alone), so that its modes are those of a blade on that control system.
     """
     plate = model.model.swashplate
     if plate is not None:
@@ -218,11 +217,7 @@ def newton_picard(model: MultibodyFormulation, rotor_case: RotorCase, flight: Fl
     except CaseError as error:   # a blade the modal FEM cannot model has no map to correct with
         raise NoModalMap(error.path, error.where, f"{error.problem}: --periodic newton-picard corrects the blade with "
                          "the modal FEM's one-revolution map") from error
-    blades = model.model.blades
-    passing = follower_steps(blades, settings.steps_per_rev)
-    revolution_map = fem.revolution_map(target, blades[0].azimuth_offset_rad, passing_steps=passing)
-    # A single blade takes its own map from its third corrected revolution; the rotor on the plate
-    # the whole rotor's, lead, followers and plate, from its second.
+    revolution_map = fem.revolution_map(target, model.model.blades[0].azimuth_offset_rad)
     if plate is not None:
         return RotorNewtonPicard(model, revolution_map)
     return NewtonPicard(model, revolution_map, linearised_revolution=LINEARISED_REVOLUTION)

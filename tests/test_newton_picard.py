@@ -5,16 +5,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import exudyn as exu
 
 from rotor_exudyn.analysis.harmonics import harmonics
 from rotor_exudyn.flight import FlightSettings, TrimTarget, solve_flight
-from rotor_exudyn.flight.newton_picard import BladeFollowers, fem_dofs, fem_rotations, frame_rotations, node_fem_rotations
+from rotor_exudyn.flight.newton_picard import fem_dofs, fem_rotations, frame_rotations, node_fem_rotations
 from rotor_exudyn.flight.periodicity import ZERO_SCALE, PeriodicityMonitor
-from rotor_exudyn.fem.mesh import DOFS_PER_NODE
 from rotor_exudyn.fem.model import build_model
 from rotor_exudyn.inputs import load_case
-from rotor_exudyn.multibody.state import node_change, read_node_states, write_node_rotations, write_node_states
+from rotor_exudyn.multibody.state import node_change, read_node_states, write_node_rotations
 from rotor_exudyn.run import build_formulation, newton_picard, run_flight
 from rotor_exudyn.airloads import load_flight_case
 
@@ -75,43 +73,6 @@ def test_a_written_rotation_is_read_back_and_stretches_no_element(uh60a):
     lengths = [np.linalg.norm(np.diff(state.positions_m, axis=0), axis=1) for state in (before, after)]
     np.testing.assert_allclose(lengths[1], lengths[0], rtol=2e-14)
     assert np.all(change.displacements_m[0] == 0.0)   # the root stays at the hinge
-
-
-def test_a_follower_blade_takes_the_lead_blades_state_at_its_azimuth(uh60a):
-    """Four UH-60A blades after a revolution: blade 1's states (its rotating frame) written into
-    blade 3 are read back from blade 3's frame to round-off, the rotations to the norm error of the
-    lead's Euler parameters, which Newton leaves at the end of the step (the write stores unit
-    ones; 6e-12 measured after this settling revolution, whose extension dampers are stiff); the
-    followers are written only once the lead has passed every follower's azimuth."""
-    rotor, flight = uh60a
-    rotor_model = build_formulation("multibody", rotor, flight, FlightSettings(progress=False), 4)
-    model = rotor_model.model
-    lead, _, third, _ = model.blades
-    followers = BladeFollowers(model.mbs, model.hub_node, lead, model.blades[1:], 360)
-    # No correction on top of the lead's states: a zero modal change of a one-mode basis.
-    no_change = {step: np.zeros(2) for step in followers.steps}
-    basis = np.zeros((DOFS_PER_NODE * len(lead.beam.nodes), 1))
-    omega = model.case.rotor.omega_rad_s
-    with pytest.raises(RuntimeError, match="not recorded"):
-        followers.write(no_change, basis, omega)
-    rotor_model.advance_revolution(np.array(rotor_model.initial_controls(TrimTarget.from_controls(flight.spec.controls))),
-                                   0.9, followers.observe)
-    followers.write(no_change, basis, omega)   # every follower's azimuth passed
-    state = read_node_states(model.mbs, model.hub_node, lead.beam.nodes, lead.azimuth_offset_rad)
-    write_node_states(model.mbs, model.hub_node, third.beam.nodes, state, third.azimuth_offset_rad)
-    copy = read_node_states(model.mbs, model.hub_node, third.beam.nodes, third.azimuth_offset_rad)
-    norm_error = max(abs(np.linalg.norm(p) - 1.0) for p in _euler_parameters(model.mbs, lead.beam.nodes))
-    for field in ("positions_m", "rotations", "velocities_m_s", "angular_velocities_rad_s"):
-        scale = np.abs(getattr(state, field)).max()
-        # A rotation matrix of parameters of norm 1 + e is off the unit one's by up to 2 e.
-        tolerance = 1e-13 * scale + (2.0 * norm_error if field == "rotations" else 0.0)
-        np.testing.assert_allclose(getattr(copy, field), getattr(state, field), rtol=0, atol=tolerance, err_msg=field)
-
-
-def _euler_parameters(mbs, nodes) -> list[np.ndarray]:
-    q = np.asarray(mbs.systemData.GetODE2Coordinates(exu.ConfigurationType.Current))
-    return [np.asarray(mbs.GetNodeParameter(n, "referenceCoordinates"))[3:] + q[mbs.GetNodeODE2Index(n) + 3:mbs.GetNodeODE2Index(n) + 7]
-            for n in nodes]
 
 
 @pytest.mark.parametrize("start_deg", [0.0, 90.0])

@@ -3,9 +3,7 @@ the correction's algebra and the plate's state written with the link bases it ca
 from __future__ import annotations
 
 import numpy as np
-import pytest
 import exudyn as exu
-import exudyn.itemInterface as eii
 
 from rotor_exudyn import swashplate as sp
 from rotor_exudyn.airloads import load_flight_case

@@ -205,11 +205,10 @@ def test_identical_blades_load_the_servos_at_4n_per_rev_only(periodic_run):
 
 @pytest.fixture(scope="module")
 def newton_picard_run():
-    """The same flight with ``--periodic newton-picard``: blade 1 and the plate corrected, first
-    with the modal FEM's map, then with the rotor's own, linearised along the second corrected
-    revolution; blades 2-4 set to blade 1's states at their azimuths after each revolution,
-    corrected with the map's passing states. The linearised revolution shared with a forked copy
-    of the process (``FlightSettings.processes``, as ``run`` does on two cores)."""
+    """The same flight with ``--periodic newton-picard``: every blade and the plate corrected at
+    the end of every quarter revolution with the rotor's quarter map, linearised along the first
+    quarter after the settling; the linearised quarter shared with a forked copy of the process
+    (``FlightSettings.processes``, as ``run`` does on two cores)."""
     from rotor_exudyn.run import run_flight
 
     return run_flight(DATA / "blade.toml", DATA / "c9017" / "case.toml", "multibody",
@@ -225,32 +224,34 @@ def _servo_harmonics(run):
 
 
 def test_newton_picard_on_the_plate_converges_with_identical_blades_to_the_marchs_loads(newton_picard_run, periodic_run):
-    """Newton-Picard on the rotor on the plate: periodic after 11 revolutions, servo loads included
-    (the march: 35; with the modal FEM's map alone, 15). Against a march of 97 revolutions trimmed
-    to 1e-3 deg, Newton-Picard's harmonics of blade 1 are within 5.2e-5 of the group scale and its
-    servo loads' within 7.9e-4 of their largest oscillatory one (docs/periodic_solution.md)."""
+    """Newton-Picard on the rotor on the plate: periodic after 9 revolutions, servo loads included
+    (the march: 35). Against a march of 97 revolutions trimmed to 1e-3 deg, Newton-Picard's
+    harmonics of blade 1 are within 5.0e-5 of the group scale and its servo loads' within 5.0e-4 of
+    their largest oscillatory one (docs/periodic_solution.md)."""
     from rotor_exudyn.flight.periodicity import complex_harmonics, periodic_change
 
     run, march = newton_picard_run, periodic_run
-    assert run.solution.converged and run.solution.revolutions <= 11
-    assert run.multipliers_of == "rotor on the plate (linearised)"
+    assert run.solution.converged and run.solution.revolutions <= 9
+    assert run.multipliers_of == "rotor on the plate, quarter revolution (linearised)"
     harmonics, four, other = _servo_harmonics(run)
-    # Measured 8.0e-4 (the march 1.5e-3): the followers are set to blade 1's states every
-    # revolution, so the blades differ by less than half the servo loads' change the stopping test
-    # allows in a revolution (2e-3 of their largest oscillatory harmonic).
-    assert other < 1e-3 * four
+    # Measured 3.7e-4 (the march 1.5e-3): every blade is corrected every quarter, so the blades'
+    # differences fall with the rest of the change, which the last quarter corrections take
+    # down faster than a revolution at a time.
+    assert other < 8e-4 * four
     ours, theirs = run.solution.loads[0], march.solution.loads[0]
     difference = periodic_change([complex_harmonics(r, 10) for r in theirs.monitored()],
                                  [complex_harmonics(r, 10) for r in ours.monitored()], theirs.signal_groups())
-    # Measured 4.4e-4: the march's own remaining transient (Newton-Picard is within 5.2e-5 of the
+    # Measured 4.4e-4: the march's own remaining transient (Newton-Picard is within 5.0e-5 of the
     # long march).
     assert difference < 1e-3, difference
-    # The 4/rev servo loads, the plate's sum of four blades: 333.5 / 35.4 / 181.7 N against the
-    # march's 333.2 / 35.2 / 181.8 N (forward / lateral / aft; 8.9e-4 of the largest apart) and the
-    # long march's 333.4 / 35.3 / 181.8 N: the march's own remaining transient is most of it.
+    # The 4/rev servo loads, the plate's sum of four blades: 333.50 / 35.39 / 181.78 N against the
+    # march's 333.16 / 35.24 / 181.75 N (1.02e-3 of the largest apart) and the long march's
+    # 333.41 / 35.34 / 181.75 N. The march is 7.5e-4 of the largest from the long one and
+    # Newton-Picard 2.7e-4 on the other side: the bound is their sum and a margin for the march's
+    # remaining transient.
     march_harmonics, march_four, _ = _servo_harmonics(march)
     for name, h in harmonics.items():
-        assert abs(h.amplitude[4] - march_harmonics[name].amplitude[4]) < 1e-3 * march_four, name
+        assert abs(h.amplitude[4] - march_harmonics[name].amplitude[4]) < 1.3e-3 * march_four, name
 
 
 def test_the_seven_dof_model_and_the_exudyn_rotor_need_the_same_servo_strokes(periodic_run):

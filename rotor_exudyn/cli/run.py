@@ -74,10 +74,12 @@ def add_cli(commands) -> None:
     add_march_arguments(run)
     run.add_argument("--periodic", choices=("auto", *PERIODIC_METHODS), default="auto",
                      help="how the periodic state is found: march (settle, then march until periodic), newton-picard "
-                          "(corrections from the modal FEM's one-revolution map, then from the multibody rotor's own, "
-                          "linearised along one revolution: a single blade's sixth, the rotor on the swashplate's fifth; "
-                          "the multibody formulation; docs/periodic_solution.md) or auto: newton-picard for the multibody "
-                          "formulation where the modal FEM can model the blade, the march otherwise [auto]")
+                          "(a single blade corrected every revolution, from the modal FEM's one-revolution map, then "
+                          "from its own, linearised along its sixth revolution; the rotor on the swashplate, every blade "
+                          "and the plate, every quarter revolution from the rotor's quarter map, linearised along the "
+                          "fourth revolution's first quarter; the multibody formulation; docs/periodic_solution.md) or "
+                          "auto: newton-picard for the multibody formulation where the modal FEM can model the blade, "
+                          "the march otherwise [auto]")
     run.add_argument("--threads", metavar="N", type=positive_int, default=1,
                      help="threads Exudyn may use (the multibody formulation): 1 writes the same files bit for bit on every "
                           "run; with 2 the four blades on the swashplate run 13 %% faster (a single blade no faster) and the "
@@ -143,9 +145,9 @@ def periodic_method(choice: str, formulation: str) -> str:
     formulation, the march for the FEM formulations, which have no corrections. Measured
     (docs/periodic_solution.md): a single UH-60A blade periodic after 10 revolutions against the
     march's 26-30, within 0.039 % in peak to peak of a reference march at periodicity tolerance
-    1e-6; the four blades on the 75 kg plate after 11 (counter 9017) and 10 (8534) against the
-    march's 35 and 33, in 24 against 39 s on counter 9017, and 11-12 at the other plate masses
-    (0, 50, 85 kg)."""
+    1e-6; the four blades on the plate after 9 revolutions at every plate mass (0, 50, 75, 85 kg)
+    and on both flights, against the march's 35 (counter 9017) and 33 (8534) at 75 kg; 16.5 s
+    solving on counter 9017 at 75 kg."""
     if choice != "auto":
         return choice
     return "newton-picard" if formulation == "multibody" else "march"

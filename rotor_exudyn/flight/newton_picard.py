@@ -32,15 +32,8 @@ the blade (a mode of 0.39 in it is 0.77 in the blade's own, measured), and with 
 needed 12-13 revolutions; with the blade's own, 10. The FEM's map still gives the sensitivities to
 the controls and of the root pitch.
 
-A rotor of identical blades has one periodic state, a fraction of a revolution apart from blade
-to blade: blade k at azimuth psi is where blade 1 was at psi. So only blade 1 (the lead) is
-corrected; after each revolution every other blade is set to the state the lead had when it passed
-that blade's azimuth during the revolution, plus what the lead's correction changes there (the map
-to the states passed at those steps, ``RevolutionMap.passing``: without it the followers lag one
-correction behind and the servo loads converge half as fast, measured). Corrected one by one with the isolated blade's map, the
-four blades on the swashplate kept their differences, a slow mode of the plate-coupled rotor that
-map does not know (lateral servo 3/rev still 0.23 of its 4/rev after 21 revolutions, falling 0.8
-a revolution, measured); set from the lead, the differences follow the lead's own convergence.
+A rotor of four blades on the swashplate has its own corrector, every blade and the plate every
+quarter revolution (``flight.rotor_newton_picard``).
 
 Sections turn about their own axis: a node's small rotation is dphi e_1 + (0, -dw', dv') in the
 blade's rotating frame, with e_1 the deformed section axis (reading it about the hub's x axis instead mixes the
@@ -57,7 +50,7 @@ from rotor_exudyn.analysis.blade_loads import BladeLoads
 from rotor_exudyn.fem.formulation import RevolutionMap
 from rotor_exudyn.fem.mesh import DOFS_PER_NODE, INTERNAL_PER_ELEMENT, NODE_DOFS
 from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
-from rotor_exudyn.multibody.state import NodeStates, node_change, read_node_states, write_node_rotations, write_node_states
+from rotor_exudyn.multibody.state import NodeStates, node_change, read_node_states, write_node_rotations
 from rotor_exudyn.multibody.tangent import StateChanges, differenced_on_write, read_along, read_state
 from rotor_exudyn.multibody.tangent_share import TangentShare
 
@@ -116,8 +109,9 @@ def node_fem_rotations(x: np.ndarray, nodes: int) -> np.ndarray:
 
 @dataclass(frozen=True)
 class NewtonPicardStep:
-    """What one correction did: the lead blade's modal correction written (2n,), the control step
-    (3,) in the rotor's control unit, and the lead's root pitch predicted for the periodic state
+    """What one correction did: the correction written (the blade's 2n modal coordinates; for the
+    rotor on the plate, its quarter map's unknowns), the control step (3,) in the rotor's control
+    unit, and blade 1's root pitch predicted for the periodic state
     (3,) [rad]."""
 
     correction: np.ndarray
@@ -222,12 +216,6 @@ class BladeCorrector:
         """Add the modal change ``correction`` (2n,) to the blade at the end of the revolution."""
         write_modal_change(self._mbs, self._hub, self._nodes, self._offset, self.map.basis, correction, self._end.axes, self._omega)
 
-    def passing_correction(self, step: int, fixed_point_move: np.ndarray, control_angles_rad: np.ndarray) -> np.ndarray:
-        """The change (2n,) from the state the revolution passed at ``step`` to the periodic one
-        there, the fixed point ``fixed_point_move`` away from the revolution's start."""
-        state, control = self.map.passing[step]
-        return state @ fixed_point_move + control @ control_angles_rad
-
     def solve_slow(self, change: np.ndarray) -> np.ndarray:
         """(I - A)^-1 change in the slow subspace."""
         return (self._right @ ((self._left @ change) / (1.0 - self._mu))).real
@@ -240,72 +228,13 @@ class BladeCorrector:
         return np.concatenate([self._projection @ x, self._projection @ x_dot])
 
 
-def follower_steps(blades, steps_per_rev: int) -> tuple[int, ...]:
-    """The step of a revolution at which ``blades[0]`` (the lead) passes each other blade's azimuth."""
-    lead, *followers = blades
-    steps = []
-    for blade in followers:
-        step = (blade.azimuth_offset_rad - lead.azimuth_offset_rad) / (2.0 * np.pi) * steps_per_rev
-        if abs(step - round(step)) > 1e-6:
-            raise ValueError(f"a blade {np.degrees(blade.azimuth_offset_rad - lead.azimuth_offset_rad):.4g} deg from the "
-                             f"lead is off the {steps_per_rev}-step grid: the lead never passes its azimuth at a step")
-        steps.append(int(round(step)) % steps_per_rev)
-    return tuple(steps)
-
-
-class BladeFollowers:
-    """The other blades of a rotor of identical blades (module doc): each is set, after every
-    revolution, to the lead blade's state recorded when the lead passed the follower's azimuth
-    (and a correction of it)."""
-
-    def __init__(self, mbs, hub_node: int, lead, followers, steps_per_rev: int):
-        self._mbs, self._hub, self._lead, self._steps = mbs, hub_node, lead, steps_per_rev
-        self._at = dict(zip(follower_steps([lead, *followers], steps_per_rev), followers))
-        self._recorded: dict[int, NodeStates] = {}
-
-    def step_starting(self, azimuth_deg: float) -> int:
-        """The step of the revolution that starts now, for the per-step hook's ``azimuth_deg``
-        (the hub's at the end of the step; the coordinates are still those of its start)."""
-        return (int(round(azimuth_deg / 360.0 * self._steps)) - 1) % self._steps
-
-    def observe(self, azimuth_deg: float) -> None:
-        """The formulation's per-step hook: records the lead's state where a follower is."""
-        start = self.step_starting(azimuth_deg)
-        if start in self._at:
-            lead = self._lead
-            self._recorded[start] = read_node_states(self._mbs, self._hub, lead.beam.nodes, lead.azimuth_offset_rad)
-
-    @property
-    def steps(self) -> tuple[int, ...]:
-        """The steps of a revolution at which the lead passes the followers' azimuths."""
-        return tuple(self._at)
-
-    def blades_at_steps(self) -> tuple:
-        """(step, follower) pairs: the step at which the lead passes each follower's azimuth."""
-        return tuple(self._at.items())
-
-    def write(self, corrections, basis: np.ndarray, omega_rad_s: float) -> None:
-        """Set every follower to the lead's recorded state plus ``corrections[step]`` (modal, of the
-        FEM's ``basis``)."""
-        if set(self._recorded) != set(self._at):
-            raise RuntimeError("the lead blade's states were not recorded at every follower's azimuth "
-                               "(observe was not called at every step of the revolution)")
-        for step, blade in self._at.items():
-            state = self._recorded[step]
-            write_node_states(self._mbs, self._hub, blade.beam.nodes, state, blade.azimuth_offset_rad)
-            write_modal_change(self._mbs, self._hub, blade.beam.nodes, blade.azimuth_offset_rad, basis,
-                               corrections[step], state.axes, omega_rad_s)
-        self._recorded = {}
-
-
 class NewtonPicard:
-    """Corrections of a multibody rotor towards its periodic state (module doc).
+    """Corrections of a single multibody blade towards its periodic state (module doc).
 
-    Blade 1 (the lead) is corrected with the modal FEM's one-revolution map from its azimuth at
-    the revolution boundaries, and the trim steps on its predicted pitch (the pipeline trims on
-    blade 1); every other blade is set to the lead's state at its azimuth (``BladeFollowers``).
-    ``begin_revolution`` before each revolution at nominal damping (it returns the per-step hook
-    that records the lead's states), ``finish_revolution`` after it.
+    The blade is corrected with the modal FEM's one-revolution map from its azimuth at the
+    revolution boundaries (then with its own, ``linearised_revolution``), and the trim steps on
+    its predicted pitch. ``begin_revolution`` before each revolution at nominal damping,
+    ``finish_revolution`` after it.
     """
 
     settling_revolutions = SETTLING_REVOLUTIONS
@@ -313,39 +242,31 @@ class NewtonPicard:
 
     def __init__(self, formulation, revolution_map: RevolutionMap, slow_multiplier: float = SLOW_MULTIPLIER,
                  linearised_revolution: int | None = None):
-        """``revolution_map`` from blade 1's azimuth, with the states passed at the other blades'
-        azimuths (``follower_steps``). With ``linearised_revolution`` k, the k-th corrected
-        revolution carries its tangent along, and the lead's slow subspace comes from the blade's
-        own map from then on (a single blade only: the tangent does not know the followers)."""
+        """``revolution_map`` from the blade's azimuth. With ``linearised_revolution`` k, the k-th
+        corrected revolution carries its tangent along, and the slow subspace comes from the
+        blade's own map from then on."""
         model = formulation.model
-        if linearised_revolution is not None and len(model.blades) > 1:
-            raise ValueError("the blade's own map is linearised for a single blade, not a rotor of followers")
+        if len(model.blades) != 1:
+            raise ValueError(f"this Newton-Picard corrects a single blade, not {len(model.blades)}; the rotor on the "
+                             "swashplate has its own (flight.rotor_newton_picard)")
         self._formulation, self.linearised_revolution, self._corrected = formulation, linearised_revolution, 0
-        lead, *others = model.blades
         self._omega = model.case.rotor.omega_rad_s
-        self.lead = self.corrector(model.mbs, model.hub_node, lead, self._omega, revolution_map, slow_multiplier)
-        self.followers = None
-        if others:
-            self.followers = BladeFollowers(model.mbs, model.hub_node, lead, others, formulation.settings.steps_per_rev)
-            missing = set(self.followers.steps) - set(revolution_map.passing)
-            if missing:
-                raise ValueError(f"the map has no passing states at steps {sorted(missing)}, where blade 1 passes the others")
+        self.lead = self.corrector(model.mbs, model.hub_node, model.blades[0], self._omega, revolution_map, slow_multiplier)
         self.multipliers = self.lead.multipliers
         self.map_source = "modal FEM"
 
     def begin_revolution(self):
-        """Read the lead's start state; the per-step hook ``observe(azimuth_deg)`` for the
-        formulation, or None for a single blade."""
+        """Read the blade's start state; the linearised revolution carries its tangent. No per-step hook."""
         self._corrected += 1
         self.lead.begin_revolution()
         if self._corrected == self.linearised_revolution:
             processes = self._formulation.settings.processes
             self._formulation.carry_tangent(self.lead.written_changes(),
                                             TangentShare(processes, self.lead.map_columns) if processes > 1 else None)
-        return None if self.followers is None else self.followers.observe
+        return None
 
     def finish_revolution(self, loads: BladeLoads, target: TrimTarget, trim_jacobian: np.ndarray) -> NewtonPicardStep:
-        """Write the lead's correction towards the periodic state and set the followers; the control step."""
+        """Write the blade's correction towards the periodic state; the control step."""
         if self._corrected == self.linearised_revolution:
             columns = self.lead.map_columns(self._formulation.take_tangent())
             self.lead.adopt_map(np.hstack([columns, *self._formulation.shared_results]))
@@ -356,7 +277,4 @@ class NewtonPicard:
         control_angles = np.linalg.solve(self.lead.map.pitch_control, trim_jacobian @ step)
         shift = self.lead.fixed_point_shift(control_angles)
         correction = self.lead.correct(residual, to_fixed_point, shift)
-        if self.followers is not None:
-            corrections = {j: self.lead.passing_correction(j, to_fixed_point + shift, control_angles) for j in self.followers.steps}
-            self.followers.write(corrections, self.lead.map.basis, self._omega)
         return NewtonPicardStep(correction, step, predicted)

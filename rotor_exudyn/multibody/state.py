@@ -1,9 +1,11 @@
 """A blade's node states in its rotating frame, read from Exudyn and changed in place.
 
 The periodic solver (``rotor_exudyn.flight.newton_picard``) compares a blade's state at the start
-and the end of a revolution and writes a correction between revolutions. Both happen at the same
-azimuth of the hub, so a change of state is a difference in the blade's rotating frame (the hub's,
-turned by the blade's azimuth offset).
+and the end of a revolution and writes a correction between revolutions; on the swashplate
+(``flight.rotor_newton_picard``) it compares, every quarter revolution, the blade now in an azimuth
+slot with the one that was there a quarter before. A change of state is a difference in the
+blade's rotating frame (the hub's, turned by the blade's azimuth offset), so blades at the same
+azimuth compare alike.
 
 A change is written as small rotations of the beam's nodes and their rates. The node positions
 follow from the rotations by turning each element's chord by the mean of its end nodes' rotations,
@@ -12,10 +14,6 @@ independent displacements instead stretches the elements (the classical FEM's el
 straight where the multibody tip is swept), and the axial stiffness then rings for many
 revolutions in the tip chord moment (measured: 5.5 % of its peak to peak after 12 revolutions,
 against 0.2 %; docs/periodic_solution.md).
-
-A whole state (``write_node_states``) is written where one blade of a rotor takes another's:
-identical blades, a fraction of a revolution apart, have the same periodic states at the same
-azimuth.
 
 The change is written to Exudyn's current and start-of-step configurations, so that the next step
 starts from it. Exudyn's generalized-alpha algorithmic accelerations cannot be set from Python and
@@ -113,23 +111,6 @@ def write_node_rotations(mbs, hub_node: int, nodes, rotations_rad: np.ndarray, r
         q[k + 3:k + 7] = new - reference[3:]
         q_t[k:k + 3] += velocity + np.cross(spin, displacement)
         q_t[k + 3:k + 7] = AngularVelocity2EulerParameters_t(angular, new)
-    _store(data, q, q_t)
-
-
-def write_node_states(mbs, hub_node: int, nodes, states: NodeStates, azimuth_offset_rad: float = 0.0) -> None:
-    """Set ``nodes`` to ``states`` (``read_node_states``'s form, in their blade's rotating frame):
-    a whole state, not a change; the blade's other bodies (horn, c.g. masses) share its nodes."""
-    data = mbs.systemData
-    q = np.array(data.GetODE2Coordinates(CONFIGURATION.Current))
-    q_t = np.array(data.GetODE2Coordinates_t(CONFIGURATION.Current))
-    hub = blade_frame(mbs, hub_node, azimuth_offset_rad)
-    for i, node in enumerate(nodes):
-        k, reference = _euler_parameter_node(mbs, node)
-        new = _euler_parameters(hub @ states.rotations[i], reference[3:] + q[k + 3:k + 7])
-        q[k:k + 3] = hub @ states.positions_m[i] - reference[:3]
-        q[k + 3:k + 7] = new - reference[3:]
-        q_t[k:k + 3] = hub @ states.velocities_m_s[i]
-        q_t[k + 3:k + 7] = AngularVelocity2EulerParameters_t(hub @ states.angular_velocities_rad_s[i], new)
     _store(data, q, q_t)
 
 
