@@ -67,3 +67,46 @@ def test_the_plate_written_carries_the_link_bases_with_it():
     dt = 1e-6
     rate = (foot_height(t + dt) - foot_height(t - dt)) / (2 * dt)
     np.testing.assert_allclose(x_t[bases], rate, rtol=1e-9)
+
+
+def test_the_quarter_maps_slots_follow_the_blades_and_a_write_stays_in_its_slot():
+    """The rotor's quarter map reads and writes by azimuth slot. After a revolution (azimuth 0) the
+    blade with offset k 90 deg is in slot k, a quarter revolution later in slot k + 1. What is
+    written into a slot is read back from that slot alone, and the plate's state as written: the
+    round trip R, differenced on the write, is block diagonal (exactly: the blades' and the plate's
+    coordinates are apart; before the differencing's base was a write of nothing, the renormalised
+    Euler parameters put 6e-4 of the diagonal into every block), the plate's block the identity to
+    round-off."""
+    from rotor_exudyn.flight import FlightSettings, TrimTarget
+    from rotor_exudyn.flight.rotor_newton_picard import QUARTERS, RotorNewtonPicard
+    from rotor_exudyn.multibody.tangent import CURRENT
+    from rotor_exudyn.run import build_formulation, newton_picard
+
+    case, flight = load_case(DATA / "blade.toml"), load_flight_case(DATA / "c9017" / "case.toml")
+    settings = FlightSettings(progress=False)
+    rotor = build_formulation("multibody", case, flight, settings, 4, swashplate=SwashplateCoupling(sp.load_parameters(), 75.0))
+    target = TrimTarget.from_controls(flight.spec.controls)
+    corrector = newton_picard(rotor, case, flight, settings, target)
+    assert isinstance(corrector, RotorNewtonPicard)
+    rotor.advance_revolution(np.array(rotor.initial_controls(target)), 0.9)   # no correction while settling
+    blades = rotor.model.blades
+    slot_of = {id(b): int(round(np.degrees(b.azimuth_offset_rad) / 90.0)) % QUARTERS for b in blades}
+    assert sorted(slot_of.values()) == [0, 1, 2, 3]
+    assert {s: id(b) for s, b in corrector._slots().items()} == {s: i for i, s in slot_of.items()}
+    data = rotor.model.mbs.systemData
+    now = data.GetTime(CURRENT)
+    data.SetTime(now + 0.25 * rotor.period_s, CURRENT)
+    assert {s: id(b) for s, b in corrector._slots().items()} == {(s + 1) % QUARTERS: i for i, s in slot_of.items()}
+    data.SetTime(now, CURRENT)
+
+    start = corrector._read()
+    R = corrector._differenced(lambda: corrector._read_relative(start))
+    n = (corrector.unknowns - 6) // QUARTERS
+    block = {(a, b): R[a * n:(a + 1) * n, b * n:(b + 1) * n] for a in range(QUARTERS + 1) for b in range(QUARTERS + 1)}
+    for (a, b), entries in block.items():
+        if a != b:
+            assert np.all(entries == 0.0), (a, b)
+    for a in range(QUARTERS):
+        assert 0.5 < np.abs(np.diag(block[a, a])).min()     # each slot reads what was written into it
+    # (q + y) - q over y: the round-off of q (1e-2) against y (1e-6); 1.0e-12 measured
+    np.testing.assert_allclose(R[-6:, -6:], np.eye(6), rtol=0, atol=3e-12)

@@ -71,12 +71,18 @@ def read_state(data) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def differenced_on_write(data, write, sizes, measure) -> np.ndarray:
-    """Columns (measure after ``write(j, sizes[j])`` less measure before) / sizes[j]: how
-    ``measure()`` changes per unit of the j-th change that ``write`` makes (differenced, as the
-    writes are nonlinear in the rotations). The current and start-of-step states are restored after
-    each write."""
+    """Columns (measure after ``write(j, sizes[j])`` less measure after writing nothing) /
+    sizes[j]: how ``measure()`` changes per unit of the j-th change that ``write`` makes
+    (differenced, as the writes are nonlinear in the rotations). The base is a write of size 0, so
+    that what every write does besides its change cancels: it stores unit Euler parameters where
+    Newton left them 1e-12 off unit, which divided by a write step of 1e-6 read as a change of the
+    same size in every column (measured: 6e-4 of the diagonal in the rotor's round trip). The
+    current and start-of-step states are restored after each write."""
     saved = data.GetSystemState(CURRENT), data.GetSystemState(START_OF_STEP)
+    write(0, 0.0)
     base = measure()
+    data.SetSystemState(saved[0], CURRENT)
+    data.SetSystemState(saved[1], START_OF_STEP)
     columns = []
     for j, size in enumerate(sizes):
         write(j, size)
