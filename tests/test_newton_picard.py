@@ -80,13 +80,12 @@ def test_the_revolution_map_predicts_the_modal_fems_next_revolution(uh60a, start
     """From the harmonic balance's periodic state moved along the slowest Floquet mode by 1e-3 of
     its size, one HHT revolution of the modal FEM ends where the linear map says: the modal system
     is linear but for its follower airloads, and the map's central differences are exact for a
-    linear map (achieved 2.5e-9 of the change from 0 deg, 4e-8 from 90 deg, blade 2 of four); so do
-    the states it passes a quarter and three quarters of the way (0.8-5.3e-9)."""
+    linear map (achieved 2.5e-9 of the change from 0 deg, 4e-8 from 90 deg)."""
     rotor, flight = uh60a
     fem = build_formulation("modal", rotor, flight, FlightSettings(progress=False), 1)
     target = TrimTarget.from_controls(flight.spec.controls)
     start = np.radians(start_deg)
-    revolution_map = fem.revolution_map(target, start, passing_steps=(90, 270))
+    revolution_map = fem.revolution_map(target, start)
     multipliers, vectors = np.linalg.eig(revolution_map.monodromy)
     slowest = np.argmax(np.abs(multipliers))
     assert 0.85 < abs(multipliers[slowest]) < 0.95            # the lightly damped lag mode (docs/periodic_solution.md)
@@ -95,25 +94,13 @@ def test_the_revolution_map_predicts_the_modal_fems_next_revolution(uh60a, start
     n = z_0.size // 2
     move = vectors[:, slowest].real
     move *= 1e-3 * np.linalg.norm(z_0) / np.linalg.norm(move)
-    ends, passed = [], []
+    ends = []
     for state in (z_0, z_0 + move):
         fem._stepper.restart(fem.period_s + start / fem.omega, state[:n], state[n:])
-        states = {}
-
-        def record(azimuth_deg):
-            step = int(round(azimuth_deg))   # 360 steps a revolution
-            if step in (90, 270):
-                states[step] = np.concatenate([fem._stepper.y, fem._stepper.v])
-
-        fem.advance_revolution(periodic.controls, None, record)
+        fem.advance_revolution(periodic.controls, None)
         ends.append(np.concatenate([fem._stepper.y, fem._stepper.v]))
-        passed.append(states)
     predicted = revolution_map.monodromy @ move
     assert np.linalg.norm(ends[1] - ends[0] - predicted) < 1e-7 * np.linalg.norm(predicted)
-    # The same for the states a quarter and three quarters of the way (the followers' azimuths).
-    for step in (90, 270):
-        predicted = revolution_map.passing[step][0] @ move
-        assert np.linalg.norm(passed[1][step] - passed[0][step] - predicted) < 1e-7 * np.linalg.norm(predicted), step
 
 
 def test_newton_picard_reaches_the_marchs_periodic_state_in_at_most_10_revolutions(uh60a):

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
@@ -218,8 +218,6 @@ class RevolutionMap:
     basis : (N, n) mass-normalised modal basis; mass : (N, N) mass matrix, so that a change of the
         full DOF vector dq has the modal coordinates basis^T mass dq
     wall_s : wall time [s], the harmonic balance included
-    passing : step j -> (dz(t_0 + j h) / dz(t_0) (2n, 2n), dz(t_0 + j h) / d(control angles)
-        (2n, 3)): the same map to the states the revolution passes at those steps
     """
 
     monodromy: np.ndarray
@@ -229,7 +227,6 @@ class RevolutionMap:
     basis: np.ndarray
     mass: np.ndarray
     wall_s: float
-    passing: dict = field(default_factory=dict)
 
 
 class FemFormulation:
@@ -519,9 +516,9 @@ class FemFormulation:
         return HarmonicBalanceResult(loads, self._controls.copy(), iteration, change, time.perf_counter() - start, eta, rates)
 
     def revolution_map(self, target: TrimTarget, start_azimuth_rad: float = 0.0, relative_step: float = 1e-3,
-                       control_step_rad: float = 1e-4, passing_steps=()) -> RevolutionMap:
+                       control_step_rad: float = 1e-4) -> RevolutionMap:
         """The one-revolution map from ``start_azimuth_rad`` (on the step grid) about the trimmed
-        periodic state of the harmonic balance, and to the states passed at ``passing_steps``.
+        periodic state of the harmonic balance.
 
         Each coordinate of z is moved by ``relative_step`` of its size (at least of the largest
         coordinate of its half, eta or eta_dot, so that a small one is not moved by round-off),
@@ -531,45 +528,33 @@ class FemFormulation:
         start = time.perf_counter()
         periodic = self.harmonic_balance(target)
         mass = linearise(self.model, self.steady).mass
-        return self._revolution_map(periodic, mass, start_azimuth_rad, relative_step, control_step_rad, start,
-                                    tuple(passing_steps))
+        return self._revolution_map(periodic, mass, start_azimuth_rad, relative_step, control_step_rad, start)
 
     def _revolution_map(self, periodic: HarmonicBalanceResult, mass: np.ndarray, start_azimuth_rad: float,
-                        relative_step: float, control_step_rad: float, start: float, passing_steps: tuple) -> RevolutionMap:
+                        relative_step: float, control_step_rad: float, start: float) -> RevolutionMap:
         z_0 = periodic.state_at(start_azimuth_rad)
         n = z_0.size // 2
         t_0 = self.period_s * np.ceil(self.settings.ramp_revolutions) + start_azimuth_rad / self.omega
-        steps_per_rev = self.settings.steps_per_rev
 
         def revolution(z, controls):
             self._stepper.restart(t_0, z[:n], z[n:])
-            passed = {}
-
-            def on_azimuth(azimuth_deg):
-                step = int(round(azimuth_deg / 360.0 * steps_per_rev))
-                if step in passing_steps:
-                    passed[step] = np.concatenate([self._stepper.y, self._stepper.v])
-
-            loads = self.advance_revolution(controls, None, on_azimuth)[0]
-            passed_states = np.array([passed[j] for j in passing_steps]).reshape(len(passing_steps), 2 * n)
-            return np.concatenate([self._stepper.y, self._stepper.v]), pitch_harmonics(loads.root_pitch_rad), passed_states
+            loads = self.advance_revolution(controls, None)[0]
+            return np.concatenate([self._stepper.y, self._stepper.v]), pitch_harmonics(loads.root_pitch_rad)
 
         def central(moves, inputs):
             columns = [(revolution(*inputs(+move)), revolution(*inputs(-move))) for move in moves]
             sizes = [2.0 * np.abs(move).max() for move in moves]
             end = np.column_stack([(plus[0] - minus[0]) / size for (plus, minus), size in zip(columns, sizes)])
             pitch = np.column_stack([(plus[1] - minus[1]) / size for (plus, minus), size in zip(columns, sizes)])
-            passed = np.stack([(plus[2] - minus[2]) / size for (plus, minus), size in zip(columns, sizes)], axis=-1)
-            return end, pitch, passed
+            return end, pitch
 
         floor = np.concatenate([np.full(n, np.abs(z_0[:n]).max()), np.full(n, np.abs(z_0[n:]).max())])
         steps = relative_step * np.maximum(np.abs(z_0), 1e-3 * floor)
         controls = periodic.controls
-        monodromy, pitch_state, passed_state = central(np.diag(steps), lambda move: (z_0 + move, controls))
-        control, pitch_control, passed_control = central(control_step_rad * np.eye(3), lambda move: (z_0, controls + move))
-        passing = {j: (passed_state[k], passed_control[k]) for k, j in enumerate(passing_steps)}
+        monodromy, pitch_state = central(np.diag(steps), lambda move: (z_0 + move, controls))
+        control, pitch_control = central(control_step_rad * np.eye(3), lambda move: (z_0, controls + move))
         return RevolutionMap(monodromy, control, pitch_state, pitch_control, self._modal.basis, mass,
-                             time.perf_counter() - start, passing)
+                             time.perf_counter() - start)
 
     def _periodic_control(self, psi: np.ndarray) -> np.ndarray:
         theta_0, theta_1c, theta_1s = self._controls
