@@ -24,7 +24,7 @@ from rotor_exudyn.flight import (
 )
 from rotor_exudyn.fem.formulation import FemFormulation, FemInputs, FemSolverSettings
 from rotor_exudyn.flight.rotor_newton_picard import RotorNewtonPicard
-from rotor_exudyn.flight.newton_picard import LINEARISED_REVOLUTION, NewtonPicard
+from rotor_exudyn.flight.newton_picard import LINEARISED_REVOLUTION, ModalCoordinates, NewtonPicard
 from rotor_exudyn.inputs import CaseError, RotorCase, load_case
 from rotor_exudyn.multibody.formulation import MultibodyFormulation, MultibodySolverSettings
 from rotor_exudyn.analysis.servo_loads import SERVOS, ServoLoads, write_servo_loads
@@ -74,7 +74,7 @@ class FlightRun:
     swashplate: SwashplateCoupling | None = None   # the plate the pitch links ride on, if any
     servo_loads: ServoLoads | None = None          # its servo loads in the last revolution
     multipliers: np.ndarray | None = None          # Newton-Picard: its map's Floquet multipliers, largest first
-    multipliers_of: str | None = None              # whose map: "modal FEM", "blade (linearised)" or "rotor on the plate (linearised)"
+    multipliers_of: str | None = None              # whose map: "modal FEM", "blade (linearised)" or "rotor on the plate, quarter revolution (linearised)"
 
 
 class FlightRunError(RuntimeError):
@@ -217,9 +217,9 @@ def newton_picard(model: MultibodyFormulation, rotor_case: RotorCase, flight: Fl
     except CaseError as error:   # a blade the modal FEM cannot model has no map to correct with
         raise NoModalMap(error.path, error.where, f"{error.problem}: --periodic newton-picard corrects the blade with "
                          "the modal FEM's one-revolution map") from error
-    revolution_map = fem.revolution_map(target, model.model.blades[0].azimuth_offset_rad)
     if plate is not None:
-        return RotorNewtonPicard(model, revolution_map)
+        return RotorNewtonPicard(model, ModalCoordinates(*fem.modal_basis(target), rotor_case.rotor.omega_rad_s))
+    revolution_map = fem.revolution_map(target, model.model.blades[0].azimuth_offset_rad)
     return NewtonPicard(model, revolution_map, linearised_revolution=LINEARISED_REVOLUTION)
 
 

@@ -515,6 +515,12 @@ class FemFormulation:
         loads = self._loads_on_grid(q, q_dot, self._periodic_control(psi))
         return HarmonicBalanceResult(loads, self._controls.copy(), iteration, change, time.perf_counter() - start, eta, rates)
 
+    def modal_basis(self, target: TrimTarget) -> tuple[np.ndarray, np.ndarray]:
+        """(basis (N, n), mass (N, N)): the modal coordinates of ``revolution_map``, the modes about
+        the trimmed periodic state of the harmonic balance, without differencing the map."""
+        self.harmonic_balance(target)
+        return self._modal.basis, linearise(self.model, self.steady).mass
+
     def revolution_map(self, target: TrimTarget, start_azimuth_rad: float = 0.0, relative_step: float = 1e-3,
                        control_step_rad: float = 1e-4) -> RevolutionMap:
         """The one-revolution map from ``start_azimuth_rad`` (on the step grid) about the trimmed

@@ -128,6 +128,40 @@ def write_modal_change(mbs, hub_node: int, nodes, azimuth_offset_rad: float, bas
     write_node_rotations(mbs, hub_node, nodes, turns, rates, omega_rad_s, azimuth_offset_rad)
 
 
+class ModalCoordinates:
+    """A blade's change of state as the modal FEM's coordinates and rates, z = (eta, eta_dot): the
+    nodes' displacements and rotations as FEM degrees of freedom (module doc), projected on the
+    mass-normalised ``basis`` (N, n) with the FEM's ``mass`` (N, N)."""
+
+    def __init__(self, basis: np.ndarray, mass: np.ndarray, omega_rad_s: float):
+        self.basis, self._omega = basis, omega_rad_s
+        self._projection = basis.T @ mass
+        self._dof_count = basis.shape[0]
+
+    @property
+    def count(self) -> int:
+        """The coordinates and rates, 2n."""
+        return 2 * self.basis.shape[1]
+
+    def check_blade(self, blade) -> None:
+        """The FEM's mesh must be the blade's: the same nodes."""
+        nodes = len(blade.beam.nodes)
+        if self._dof_count + INTERNAL_PER_ELEMENT != (DOFS_PER_NODE + INTERNAL_PER_ELEMENT) * nodes:
+            raise ValueError(f"the FEM's modes have {self._dof_count} DOFs, not those of the blade's {nodes} nodes")
+
+    def modal(self, change, axes) -> np.ndarray:
+        """A blade's change of state (``NodeChange``, sections with ``axes``) as z (2n,)."""
+        x = fem_dofs(self._dof_count, change.displacements_m, fem_rotations(change.rotations_rad, axes))
+        x_dot = fem_dofs(self._dof_count, change.velocities_m_s, fem_rotations(change.angular_velocities_rad_s, axes))
+        return np.concatenate([self._projection @ x, self._projection @ x_dot])
+
+    def write_step(self, j: int) -> float:
+        """The size of coordinate j written when differencing a write: its largest nodal DOF moves
+        by ``WRITE_STEP`` (a rate: ``WRITE_STEP`` Omega)."""
+        half = self.basis.shape[1]
+        return WRITE_STEP / np.abs(self.basis[:, j % half]).max() * (1.0 if j < half else self._omega)
+
+
 class BladeCorrector:
     """One blade's part (module doc): its map (from the blade's azimuth at the revolution
     boundaries), its state at the start of the revolution, its correction."""
@@ -135,10 +169,8 @@ class BladeCorrector:
     def __init__(self, mbs, hub_node: int, blade, omega_rad_s: float, revolution_map: RevolutionMap, slow_multiplier: float):
         self.map, self._mbs, self._hub, self._omega = revolution_map, mbs, hub_node, omega_rad_s
         self._nodes, self._offset = blade.beam.nodes, blade.azimuth_offset_rad
-        self._projection = revolution_map.basis.T @ revolution_map.mass
-        self._dof_count = revolution_map.basis.shape[0]
-        if self._dof_count + INTERNAL_PER_ELEMENT != (DOFS_PER_NODE + INTERNAL_PER_ELEMENT) * len(self._nodes):
-            raise ValueError(f"the FEM map has {self._dof_count} DOFs, not those of the blade's {len(self._nodes)} nodes")
+        self._coordinates = ModalCoordinates(revolution_map.basis, revolution_map.mass, omega_rad_s)
+        self._coordinates.check_blade(blade)
         self._slow_multiplier = slow_multiplier
         self._use(revolution_map.monodromy)
         self._start: NodeStates | None = None
@@ -171,10 +203,8 @@ class BladeCorrector:
         return StateChanges.of_motion(changes[:half], changes[half:])
 
     def write_step(self, j: int) -> float:
-        """The size of modal coordinate j written when differencing a write: its largest nodal DOF
-        moves by ``WRITE_STEP`` (a rate: ``WRITE_STEP`` Omega)."""
-        half = self.map.monodromy.shape[0] // 2
-        return WRITE_STEP / np.abs(self.map.basis[:, j % half]).max() * (1.0 if j < half else self._omega)
+        """The size of modal coordinate j written when differencing (``ModalCoordinates.write_step``)."""
+        return self._coordinates.write_step(j)
 
     def map_columns(self, changes: StateChanges) -> np.ndarray:
         """The blade's own one-revolution map's columns: ``changes``, carried from
@@ -223,9 +253,7 @@ class BladeCorrector:
     def modal(self, change, axes) -> np.ndarray:
         """A blade's change of state (``NodeChange``, sections with ``axes``) as the FEM's modal
         coordinates and rates (2n,)."""
-        x = fem_dofs(self._dof_count, change.displacements_m, fem_rotations(change.rotations_rad, axes))
-        x_dot = fem_dofs(self._dof_count, change.velocities_m_s, fem_rotations(change.angular_velocities_rad_s, axes))
-        return np.concatenate([self._projection @ x, self._projection @ x_dot])
+        return self._coordinates.modal(change, axes)
 
 
 class NewtonPicard:

@@ -32,8 +32,7 @@ from __future__ import annotations
 import numpy as np
 
 from rotor_exudyn.analysis.blade_loads import BladeLoads
-from rotor_exudyn.fem.formulation import RevolutionMap
-from rotor_exudyn.flight.newton_picard import SETTLING_REVOLUTIONS, BladeCorrector, NewtonPicardStep, write_modal_change
+from rotor_exudyn.flight.newton_picard import SETTLING_REVOLUTIONS, ModalCoordinates, NewtonPicardStep, write_modal_change
 from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
 from rotor_exudyn.multibody.state import NodeStates, node_change, read_node_states
 from rotor_exudyn.multibody.swashplate import read_plate_state, write_plate_state
@@ -61,7 +60,8 @@ class RotorNewtonPicard:
 
     settling_revolutions = SETTLING_REVOLUTIONS
 
-    def __init__(self, formulation, revolution_map: RevolutionMap):
+    def __init__(self, formulation, coordinates: ModalCoordinates):
+        """``coordinates``: the modal FEM's modes of the blade (``fem.formulation.modal_basis``)."""
         model = formulation.model
         if model.swashplate is None or len(model.blades) != QUARTERS:
             raise ValueError(f"the quarter map is for {QUARTERS} blades on the swashplate; a single blade has its own "
@@ -71,18 +71,17 @@ class RotorNewtonPicard:
         offsets = sorted(np.mod(np.round(np.degrees([b.azimuth_offset_rad for b in model.blades]), 9), 360.0))
         if not np.allclose(np.diff(offsets), 360.0 / QUARTERS):
             raise ValueError(f"the quarter map needs the blades {360 / QUARTERS:g} deg apart, not at {offsets} deg")
-        # One corrector per blade for its modal read and write (the FEM's modes; no map of its own).
-        self._blades = {id(b): BladeCorrector(model.mbs, model.hub_node, b, self._omega, revolution_map, 0.0)
-                        for b in model.blades}
-        self._basis = revolution_map.basis
-        self._n = revolution_map.monodromy.shape[0]
+        for blade in model.blades:
+            coordinates.check_blade(blade)
+        self._coordinates = coordinates
+        self._n = coordinates.count
         self._map: np.ndarray | None = None
         self._round_trip: np.ndarray | None = None
         self._correction: np.ndarray | None = None
         self._previous: tuple[dict[int, NodeStates], np.ndarray] | None = None
         self._corrected = 0
         self.multipliers: np.ndarray = np.array([])
-        self.map_source = "modal FEM (not yet linearised)"
+        self.map_source = "rotor on the plate, quarter revolution (not yet linearised)"
         formulation.correct_within_revolutions(QUARTERS, self._quarter_end)
 
     @property
@@ -144,8 +143,7 @@ class RotorNewtonPicard:
         """The unknowns' change from ``reference`` (a ``_read``), slot by slot."""
         states, plate = self._read()
         before, plate_before = reference
-        slots = self._slots()
-        modal = [self._blades[id(slots[s])].modal(node_change(states[s], before[s], self._omega), before[s].axes)
+        modal = [self._coordinates.modal(node_change(states[s], before[s], self._omega), before[s].axes)
                  for s in range(QUARTERS)]
         return np.concatenate(modal + [plate - plate_before])
 
@@ -154,7 +152,7 @@ class RotorNewtonPicard:
         model = self._model
         for s, blade in self._slots().items():
             axes = read_node_states(model.mbs, model.hub_node, blade.beam.nodes, blade.azimuth_offset_rad).axes
-            write_modal_change(model.mbs, model.hub_node, blade.beam.nodes, blade.azimuth_offset_rad, self._basis,
+            write_modal_change(model.mbs, model.hub_node, blade.beam.nodes, blade.azimuth_offset_rad, self._coordinates.basis,
                                u[s * self._n:(s + 1) * self._n], axes, self._omega)
         q, q_t = read_plate_state(model.mbs, self._plate)
         plate = u[QUARTERS * self._n:]
@@ -166,7 +164,7 @@ class RotorNewtonPicard:
         moves by the single blade's write step (rates: times Omega), the plate by ``PLATE_WRITE_STEP``."""
         blade_unknowns = QUARTERS * self._n
         if j < blade_unknowns:
-            return next(iter(self._blades.values())).write_step(j % self._n)
+            return self._coordinates.write_step(j % self._n)
         return PLATE_WRITE_STEP * (1.0 if j - blade_unknowns < 3 else self._omega)
 
     def _differenced(self, measure) -> np.ndarray:
