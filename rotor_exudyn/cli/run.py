@@ -51,9 +51,10 @@ def add_march_arguments(parser) -> None:
                         help="also wait until the estimated remaining error (summary.json estimated_error) is below TOL "
                              "[not required]")
     parser.add_argument("--processes", metavar="N", type=positive_int, default=processes,
-                        help="processes that carry the linearised revolution of the multibody Newton-Picard (its tangent "
-                             "shared with forked copies of this process; Linux and macOS, with --threads 1): with 2 a single "
-                             "UH-60A blade takes 3.8 s instead of 4.6, counter 9017 on the 75 kg plate 19 s instead of 23, "
+                        help="processes that carry the linearised revolution (on the swashplate, quarter) of the multibody "
+                             "Newton-Picard (its tangent shared with forked copies of this process; Linux and macOS, with "
+                             "--threads 1): with 2 a single UH-60A blade takes 3.8 s instead of 4.6, counter 9017 on the 75 kg "
+                             "plate 16.5 s instead of 20.0, "
                              "the answer the same to round-off (1e-10) "
                              f"[the cores this process may use, at most {MAX_DEFAULT_PROCESSES}: {processes}]")
     parser.add_argument("--allow-thrust-mismatch", action="store_true",
