@@ -111,8 +111,8 @@ def node_fem_rotations(x: np.ndarray, nodes: int) -> np.ndarray:
 class NewtonPicardStep:
     """What one correction did: the correction written (the blade's 2n modal coordinates; for the
     rotor on the plate, its quarter map's unknowns), the control step (3,) in the rotor's control
-    unit, and blade 1's root pitch predicted for the periodic state
-    (3,) [rad]."""
+    unit, and blade 1's root pitch harmonics (3,) [rad] the step aimed from (predicted for the
+    periodic state; for the rotor on the plate, measured)."""
 
     correction: np.ndarray
     control_step: np.ndarray

@@ -79,7 +79,6 @@ class RotorNewtonPicard:
         self._round_trip: np.ndarray | None = None
         self._correction: np.ndarray | None = None
         self._previous: tuple[dict[int, NodeStates], np.ndarray] | None = None
-        self._corrected = 0
         self.multipliers: np.ndarray = np.array([])
         self.map_source = "rotor on the plate, quarter revolution (not yet linearised)"
         formulation.correct_within_revolutions(QUARTERS, self._quarter_end)
@@ -92,7 +91,6 @@ class RotorNewtonPicard:
 
     def begin_revolution(self):
         """Before a revolution at the rotor's own damping; the first carries the quarter's tangent."""
-        self._corrected += 1
         if self._previous is None:
             self._previous = self._read()
         if self._map is None:
@@ -103,7 +101,8 @@ class RotorNewtonPicard:
         return None
 
     def finish_revolution(self, loads: BladeLoads, target: TrimTarget, trim_jacobian: np.ndarray) -> NewtonPicardStep:
-        """The control step on blade 1's measured root pitch (the corrections are made at the quarters' ends)."""
+        """The control step on blade 1's measured root pitch (the corrections are made at the quarters'
+        ends; the step's pitch is the measured one, not a prediction)."""
         measured = pitch_harmonics(loads.root_pitch_rad)
         step = np.linalg.solve(trim_jacobian, target.as_array() - measured)
         correction = np.zeros(self.unknowns) if self._correction is None else self._correction
