@@ -254,6 +254,26 @@ def test_newton_picard_on_the_plate_converges_with_identical_blades_to_the_march
         assert abs(h.amplitude[4] - march_harmonics[name].amplitude[4]) < 1.3e-3 * march_four, name
 
 
+def test_newton_picard_on_a_massless_plate_converges_and_keeps_its_statics(params):
+    """Counter 9017 on a massless plate, corrected every quarter revolution: periodic after 9
+    revolutions, and in the last one, at every step, the servo loads are still the statics of the
+    run's own pitch-link pulls (the standalone transfer, as in the march above): the corrections
+    written into the plate's state at the quarters' ends leave no step out of equilibrium, to the
+    Newton tolerance (1e-5 relative; 5.5e-6 measured)."""
+    from rotor_exudyn.run import run_flight
+
+    run = run_flight(DATA / "blade.toml", DATA / "c9017" / "case.toml", "multibody",
+                     FlightSettings(progress=False, periodic_method="newton-picard", processes=2),
+                     swashplate=SwashplateCoupling(params, 0.0))
+    assert run.solution.converged and run.solution.revolutions <= 9
+    servo = run.servo_loads
+    net = sp.net_pitch_link_load(servo.psi_rad, servo.pitch_link_pull_N, params.pitch_link_radius_m, params.pitch_link_phase_rad)
+    standalone = sp.servo_loads_from_reactions(net.P_z_N, net.P_x_Nm, net.P_y_Nm, params.servo_radius_m,
+                                               params.pitch_link_phase_rad)
+    scale = np.abs(standalone).max()
+    np.testing.assert_allclose(servo.loads_N, standalone, rtol=0.0, atol=1e-5 * scale)
+
+
 def test_the_seven_dof_model_and_the_exudyn_rotor_need_the_same_servo_strokes(periodic_run):
     """Both trim blade 1 to the flight's root pitch. The Exudyn rotor's servo strokes, put into the
     7-DOF model with the airloads' root pitching moment, give that root pitch to within 1 deg
