@@ -196,7 +196,7 @@ class NoModalMap(CaseError):
 
 
 def newton_picard(model: MultibodyFormulation, rotor_case: RotorCase, flight: FlightCase, settings: FlightSettings,
-                  target: TrimTarget) -> NewtonPicard:
+                  target: TrimTarget) -> NewtonPicard | RotorNewtonPicard:
     """The Newton-Picard corrector of a multibody rotor. A single blade starts from the modal
     FEM's one-revolution map of the same blade and flight and replaces it by its own, linearised
     along its third corrected revolution; the rotor on the swashplate corrects every blade and the
