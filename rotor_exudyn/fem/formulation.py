@@ -519,6 +519,10 @@ class FemFormulation:
         """(basis (N, n), mass (N, N)): the modal coordinates of ``revolution_map``, the modes about
         the trimmed periodic state of the harmonic balance, without differencing the map."""
         self.harmonic_balance(target)
+        return self._modes()
+
+    def _modes(self) -> tuple[np.ndarray, np.ndarray]:
+        """(basis, mass) of the modal system as it stands (after a harmonic balance)."""
         return self._modal.basis, linearise(self.model, self.steady).mass
 
     def revolution_map(self, target: TrimTarget, start_azimuth_rad: float = 0.0, relative_step: float = 1e-3,
@@ -533,10 +537,9 @@ class FemFormulation:
         """
         start = time.perf_counter()
         periodic = self.harmonic_balance(target)
-        mass = linearise(self.model, self.steady).mass
-        return self._revolution_map(periodic, mass, start_azimuth_rad, relative_step, control_step_rad, start)
+        return self._revolution_map(periodic, *self._modes(), start_azimuth_rad, relative_step, control_step_rad, start)
 
-    def _revolution_map(self, periodic: HarmonicBalanceResult, mass: np.ndarray, start_azimuth_rad: float,
+    def _revolution_map(self, periodic: HarmonicBalanceResult, basis: np.ndarray, mass: np.ndarray, start_azimuth_rad: float,
                         relative_step: float, control_step_rad: float, start: float) -> RevolutionMap:
         z_0 = periodic.state_at(start_azimuth_rad)
         n = z_0.size // 2
@@ -559,7 +562,7 @@ class FemFormulation:
         controls = periodic.controls
         monodromy, pitch_state = central(np.diag(steps), lambda move: (z_0 + move, controls))
         control, pitch_control = central(control_step_rad * np.eye(3), lambda move: (z_0, controls + move))
-        return RevolutionMap(monodromy, control, pitch_state, pitch_control, self._modal.basis, mass,
+        return RevolutionMap(monodromy, control, pitch_state, pitch_control, basis, mass,
                              time.perf_counter() - start)
 
     def _periodic_control(self, psi: np.ndarray) -> np.ndarray:

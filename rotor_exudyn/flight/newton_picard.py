@@ -51,7 +51,7 @@ from rotor_exudyn.fem.formulation import RevolutionMap
 from rotor_exudyn.fem.mesh import DOFS_PER_NODE, INTERNAL_PER_ELEMENT, NODE_DOFS
 from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
 from rotor_exudyn.multibody.state import NodeStates, node_change, read_node_states, write_node_rotations
-from rotor_exudyn.multibody.tangent import StateChanges, differenced_on_write, read_along, read_state
+from rotor_exudyn.multibody.tangent import StateChanges, read_along, written_changes
 from rotor_exudyn.multibody.tangent_share import TangentShare
 
 
@@ -197,10 +197,7 @@ class BladeCorrector:
             change[j] = size
             write_modal_change(self._mbs, self._hub, self._nodes, self._offset, self.map.basis, change, axes, self._omega)
 
-        changes = differenced_on_write(data, write, [self.write_step(j) for j in range(n2)],
-                                       lambda: np.concatenate(read_state(data)[:2]))
-        half = changes.shape[0] // 2
-        return StateChanges.of_motion(changes[:half], changes[half:])
+        return written_changes(data, write, [self.write_step(j) for j in range(n2)])
 
     def write_step(self, j: int) -> float:
         """The size of modal coordinate j written when differencing (``ModalCoordinates.write_step``)."""

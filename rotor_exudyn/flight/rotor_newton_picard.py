@@ -36,7 +36,7 @@ from rotor_exudyn.flight.newton_picard import SETTLING_REVOLUTIONS, ModalCoordin
 from rotor_exudyn.flight.trim import TrimTarget, pitch_harmonics
 from rotor_exudyn.multibody.state import NodeStates, node_change, read_node_states
 from rotor_exudyn.multibody.swashplate import read_plate_state, write_plate_state
-from rotor_exudyn.multibody.tangent import CURRENT, StateChanges, differenced_on_write, read_along, read_state
+from rotor_exudyn.multibody.tangent import CURRENT, StateChanges, differenced_on_write, read_along, written_changes
 from rotor_exudyn.multibody.tangent_share import TangentShare
 
 # Corrections a revolution: the four-blade rotor repeats itself every quarter revolution.
@@ -166,20 +166,20 @@ class RotorNewtonPicard:
             return self._coordinates.write_step(j % self._n)
         return PLATE_WRITE_STEP * (1.0 if j - blade_unknowns < 3 else self._omega)
 
+    def _write_unknown(self, j: int, size: float) -> None:
+        """Unknown j alone, of ``size``, written (the differencing's write)."""
+        u = np.zeros(self.unknowns)
+        u[j] = size
+        self._write(u)
+
     def _differenced(self, measure) -> np.ndarray:
         """``measure()`` per unit unknown written (``tangent.differenced_on_write``)."""
-        def write(j, size):
-            u = np.zeros(self.unknowns)
-            u[j] = size
-            self._write(u)
-
-        return differenced_on_write(self._model.mbs.systemData, write, [self._step(j) for j in range(self.unknowns)], measure)
+        return differenced_on_write(self._model.mbs.systemData, self._write_unknown, [self._step(j) for j in range(self.unknowns)],
+                                    measure)
 
     def _written_changes(self) -> StateChanges:
-        """Exudyn's coordinate and velocity changes per unit unknown (accelerations unchanged)."""
-        changes = self._differenced(lambda: np.concatenate(read_state(self._model.mbs.systemData)[:2]))
-        half = changes.shape[0] // 2
-        return StateChanges.of_motion(changes[:half], changes[half:])
+        """Exudyn's coordinate and velocity changes per unit unknown (``tangent.written_changes``)."""
+        return written_changes(self._model.mbs.systemData, self._write_unknown, [self._step(j) for j in range(self.unknowns)])
 
     def _map_columns(self, changes: StateChanges) -> np.ndarray:
         """The quarter map's columns: ``changes`` at the quarter's end, read slot by slot."""

@@ -45,12 +45,12 @@ class FlightSettings:
         Newton-Picard, whose differenced maps carry it). Measured on a 2-core VM with 2 threads:
         the four blades on the plate 13 % faster, a single blade no faster
         (docs/swashplate_rotor.md)
-    processes : processes that carry the multibody Newton-Picard's linearised revolution: its
-        tangent's columns are shared with forked copies of the process
-        (``multibody.tangent_share``; one process where the platform cannot fork or Exudyn runs
-        threads). The answer is the same to round-off (the linear algebra groups the columns
-        differently: 1e-10 of the servo loads, measured); with 2 on a 2-core VM a single UH-60A
-        blade 3.8 s instead of 4.6 s, the rotor on the plate 18.8 instead of 22.7 s
+    processes : processes that carry the multibody Newton-Picard's linearised revolution (the rotor
+        on the plate's linearised quarter): its tangent's columns are shared with forked copies of
+        the process (``multibody.tangent_share``; one process where the platform cannot fork or
+        Exudyn runs threads). The answer is the same to round-off (the linear algebra groups the
+        columns differently: 1.5e-11 of the servo loads, measured); with 2 on a 2-core VM a single
+        UH-60A blade 3.8 s instead of 4.6 s, the rotor on the plate 16.5 instead of 20.0 s solving
     """
 
     steps_per_rev: int = 360

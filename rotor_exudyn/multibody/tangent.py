@@ -92,6 +92,15 @@ def differenced_on_write(data, write, sizes, measure) -> np.ndarray:
     return np.array(columns).T
 
 
+def written_changes(data, write, sizes) -> StateChanges:
+    """Exudyn's coordinate and velocity changes per unit of each change ``write(j, size)`` makes
+    from the present state (``differenced_on_write``; the state is restored). The accelerations
+    are left as they are, as a correction leaves them."""
+    changes = differenced_on_write(data, write, sizes, lambda: np.concatenate(read_state(data)[:2]))
+    half = changes.shape[0] // 2
+    return StateChanges.of_motion(changes[:half], changes[half:])
+
+
 def read_along(data, changes: StateChanges, measure) -> np.ndarray:
     """Columns d measure / d(change j) at the present state, differenced along each column of
     ``changes`` (coordinates and velocities) with ``DIFFERENCE_STEP`` on its largest coordinate;
